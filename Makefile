@@ -1,0 +1,51 @@
+# dynco: `make demo` runs the hydraulic cascade benchmark, `make test` the test suite.
+# Both set everything up first: a virtual environment with the Python packages, and
+# the system packages (SUNDIALS; the ARM cross compiler for the embedded checks).
+
+PYTHON  ?= python3
+VENV    := .venv
+PY      := $(VENV)/bin/python
+DEMO    := build/demo
+APT_PACKAGES := libsundials-dev gcc-arm-none-eabi
+
+.PHONY: demo test test-all bench setup system-packages clean
+
+demo: setup
+	$(VENV)/bin/dynco simulate examples/hydraulic/cascade_polynomial.yaml \
+	    --output $(DEMO)/cascade_polynomial.csv --plot $(DEMO)/cascade_polynomial.png
+	@echo "plot: $(DEMO)/cascade_polynomial.png"
+
+test: setup
+	$(PY) -m pytest -q
+
+test-all: setup
+	$(PY) -m pytest -q -m ""
+
+bench: setup
+	$(PY) benchmarks/hydraulic_vs_peers.py
+
+setup: system-packages $(VENV)/.installed
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	@mkdir -p $(DEMO) && touch $@
+
+# Installs what is missing through apt-get when we are root or have sudo;
+# otherwise stops and prints the exact command to run.
+system-packages:
+	@missing=""; \
+	[ -f /usr/include/cvode/cvode.h ] || [ -n "$$SUNDIALS_DIR" ] || missing="$$missing libsundials-dev"; \
+	command -v arm-none-eabi-gcc >/dev/null 2>&1 || missing="$$missing gcc-arm-none-eabi"; \
+	$(PYTHON) -c 'import ensurepip, venv' 2>/dev/null || missing="$$missing python3-venv"; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=""; \
+	  elif command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then SUDO="sudo"; \
+	  else echo "dynco needs:$$missing. Run: sudo apt-get update && sudo apt-get install -y$$missing"; exit 1; fi; \
+	  echo "installing$$missing"; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null; \
+	fi
+
+clean:
+	rm -rf build .pytest_cache

@@ -1,0 +1,10 @@
+"""dynco.compiler: ModelIR -> symbolic -> C, build, CLI. `simulate` and `build` are the API."""
+from importlib import import_module
+
+__all__ = ["simulate", "build", "SimulationResult", "SimulationFailed"]
+
+
+def __getattr__(name: str):
+    if name in __all__:
+        return getattr(import_module("dynco.compiler.api"), name)
+    raise AttributeError(f"module 'dynco.compiler' has no attribute {name!r}")

@@ -1,0 +1,125 @@
+"""The Python API: build and simulate a model file or a DSL model."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from dynco.compiler import cache
+from dynco.compiler.build import build_executable
+from dynco.dsl.source import DyncoError, SourceLoc
+
+TARGET = "simulation"
+Progress = Callable[[str], None]
+
+
+@dataclass
+class SimulationResult:
+    """Columns of a simulation: `.time`, and `result["plant.y"]` or `result.y`."""
+
+    time: "numpy.ndarray"
+    columns: dict = field(default_factory=dict)
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.columns)
+
+    def __getitem__(self, name: str):
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(f"no column {name!r}; columns: {', '.join(self.columns)}") from None
+
+    def __getattr__(self, name: str):
+        columns = self.__dict__.get("columns", {})
+        if name in columns:
+            return columns[name]
+        raise AttributeError(name)
+
+
+class SimulationFailed(DyncoError):
+    """The solver stopped; `partial` holds the rows computed before it did."""
+
+    def __init__(self, message: str, partial: SimulationResult | None):
+        super().__init__(message, SourceLoc("simulation"))
+        self.partial = partial
+
+
+def build(model, progress: Progress | None = None) -> Path:
+    """The simulation executable of `model` (a file path or a dsl.Model), cached."""
+    say = progress or (lambda _msg: None)
+    if isinstance(model, (str, os.PathLike)):
+        path = Path(model)
+        if not path.is_file():
+            raise DyncoError(f"model file {str(path)!r} not found", SourceLoc(str(path)))
+        hit = cache.lookup(path, TARGET)
+        if hit is not None:
+            return hit
+    from dynco.compiler.pipeline import to_simulation_code
+    started = _time.perf_counter()
+    model_ir = _load(model)
+    say(f"deriving {model_ir.name}")
+    code = to_simulation_code(model_ir)
+    say(f"compiling {code.stem} ({_time.perf_counter() - started:.2f} s to derive)")
+    executable = build_executable(code.stem, code.files, code.runtime)
+    if model_ir.sources and isinstance(model, (str, os.PathLike)):
+        cache.record(model, TARGET, model_ir.sources, executable)
+    return executable
+
+
+def _load(model):
+    from dynco.dsl.builder import Model
+    from dynco.dsl.yaml_front import load_model_file
+    if isinstance(model, Model):
+        return model.build()
+    return load_model_file(model)
+
+
+def run_arguments(stop_time: float | None = None, params: dict | None = None,
+                  rtol: float | None = None, atol: float | None = None,
+                  output_interval: float | None = None) -> list[str]:
+    """Command-line flags of the simulation executable for these settings."""
+    args: list[str] = []
+    for flag, value in (("--stop-time", stop_time), ("--rtol", rtol), ("--atol", atol),
+                        ("--output-interval", output_interval)):
+        if value is not None:
+            args += [flag, repr(float(value))]
+    for name, value in (params or {}).items():
+        args += ["--param", f"{name}={float(value)!r}"]
+    return args
+
+
+def simulate(model, stop_time: float | None = None, params: dict | None = None,
+             rtol: float | None = None, atol: float | None = None,
+             output_interval: float | None = None, output: str | Path | None = None,
+             progress: Progress | None = None) -> SimulationResult:
+    """Build (or reuse) the executable, run it and read its CSV."""
+    executable = build(model, progress)
+    args = run_arguments(stop_time, params, rtol, atol, output_interval)
+    with tempfile.TemporaryDirectory() as tmp:
+        csv = Path(output) if output else Path(tmp) / "result.csv"
+        done = subprocess.run([str(executable), *args, "--output", str(csv)],
+                              capture_output=True, text=True)
+        result = read_csv(csv) if csv.is_file() and csv.stat().st_size else None
+    if done.returncode == 2:
+        raise DyncoError(done.stderr.strip().removeprefix("dynco: "), SourceLoc("simulate"))
+    if done.returncode != 0:
+        raise SimulationFailed(done.stderr.strip(), result)
+    if done.stderr:
+        sys.stderr.write(done.stderr)
+    return result
+
+
+def read_csv(path: str | Path) -> SimulationResult:
+    import numpy as np
+    with open(path) as handle:
+        names = handle.readline().strip().split(",")
+        data = np.loadtxt(handle, delimiter=",", ndmin=2)
+    if data.size == 0:
+        data = np.empty((0, len(names)))
+    return SimulationResult(data[:, 0], {n: data[:, i] for i, n in enumerate(names) if i})

@@ -1,0 +1,115 @@
+"""The `dynco` command: check, build and simulate model files."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from dynco.dsl.source import DyncoError
+
+EXIT_USER_ERROR = 2
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except DyncoError as exc:
+        if args.debug:
+            raise
+        print(exc.render(), file=sys.stderr)
+        return getattr(exc, "exit_status", EXIT_USER_ERROR)
+    except KeyboardInterrupt:
+        return 130
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="dynco", description=__doc__)
+    parser.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    check = sub.add_parser("check", help="parse, flatten and unit-check; print a summary")
+    check.add_argument("model")
+    check.set_defaults(run=_check)
+
+    build = sub.add_parser("build", help="generate C and compile the simulation executable")
+    build.add_argument("model")
+    build.add_argument("-o", "--output-dir", type=Path, help="directory for sources and executable")
+    build.set_defaults(run=_build)
+
+    sim = sub.add_parser("simulate", help="build (cached) and run; write CSV and a plot")
+    sim.add_argument("model")
+    sim.add_argument("--stop-time", type=float)
+    sim.add_argument("--rtol", type=float)
+    sim.add_argument("--atol", type=float)
+    sim.add_argument("--output-interval", type=float)
+    sim.add_argument("--param", action="append", default=[], metavar="NAME=VALUE")
+    sim.add_argument("--output", type=Path, metavar="FILE.csv",
+                     help="CSV file (default: <model>.csv beside the current directory)")
+    sim.add_argument("--plot", type=Path, metavar="FILE.png")
+    sim.set_defaults(run=_simulate)
+    for command in (check, build, sim):
+        command.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+    return parser
+
+
+def _progress(message: str) -> None:
+    print(f"dynco: {message}", file=sys.stderr, flush=True)
+
+
+def _check(args) -> int:
+    from dynco.compiler.pipeline import to_ode
+    from dynco.dsl.yaml_front import load_model_file
+    flat, ode = to_ode(load_model_file(args.model))
+    free = [p for p in ode.parameters if p.free]
+    print(f"model {flat.name}: {len(ode.states)} states, {len(flat.equations)} equations, "
+          f"{len(flat.variables)} variables, {len(free)} parameters "
+          f"(+{len(ode.parameters) - len(free)} computed), units consistent")
+    print("states:     " + ", ".join(s.name + _unit(s.unit) for s in ode.states))
+    print("parameters: " + ", ".join(f"{p.name}={float(p.value):g}{_unit(p.unit)}" for p in free))
+    print("outputs:    " + (", ".join(flat.outputs) or "(none)"))
+    return 0
+
+
+def _unit(unit: str | None) -> str:
+    return f" [{unit}]" if unit else ""
+
+
+def _build(args) -> int:
+    from dynco.compiler.api import build
+    from dynco.compiler.build import export
+    executable = build(args.model, _progress)
+    out_dir = args.output_dir or Path("build") / executable.name
+    exported = export(executable, out_dir)
+    print(exported)
+    return 0
+
+
+def _simulate(args) -> int:
+    from dynco.compiler.api import simulate
+    params = dict(_param(text) for text in args.param)
+    output = args.output or Path(Path(args.model).stem + ".csv")
+    result = simulate(args.model, stop_time=args.stop_time, params=params, rtol=args.rtol,
+                      atol=args.atol, output_interval=args.output_interval, output=output,
+                      progress=_progress)
+    _progress(f"wrote {output} ({len(result.time)} rows, {len(result.names)} columns)")
+    if args.plot:
+        from dynco.compiler.plot import plot
+        plot(result, args.plot, title=Path(args.model).stem)
+        _progress(f"wrote {args.plot}")
+    return 0
+
+
+def _param(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    try:
+        if not sep:
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise DyncoError(f"cannot read --param {text!r}", hint="write --param NAME=VALUE, "
+                         "e.g. --param ctrl.P=4e-3") from None
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""codegen: DerivedModel -> C sources for the simulation target (jinja2 templates)."""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import jinja2
+import sympy
+from sympy.printing.c import C99CodePrinter
+
+from dynco.compiler.derive import CodeBlock, DerivedModel
+from dynco.dsl.expr import TIME, symbol
+
+RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c")
+
+
+@dataclass
+class GeneratedCode:
+    """The model-specific C files; the generic ones come from runtime_c/."""
+
+    stem: str
+    files: dict[str, str]
+    """file name -> text"""
+    runtime: tuple[str, ...] = RUNTIME_SOURCES
+
+
+def c_stem(model_name: str) -> str:
+    """The lower-case file stem of a model: HydraulicActuator -> hydraulic_actuator."""
+    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", model_name).lower()
+
+
+class _Printer(C99CodePrinter):
+    """C99 with model symbols mapped to array slots and exact constants."""
+
+    def __init__(self, names: dict[sympy.Symbol, str]):
+        super().__init__()
+        self._names = names
+
+    def _print_Symbol(self, expr):
+        return self._names.get(expr, expr.name)
+
+    def _print_Float(self, expr):
+        return repr(float(expr))
+
+    def _print_Pi(self, expr):
+        return repr(float(sympy.pi))
+
+    def _print_Exp1(self, expr):
+        return repr(float(sympy.E))
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 4:
+            product = "*".join([self.parenthesize(base, 100)] * abs(int(exp)))
+            return product if exp > 0 else f"1.0/({product})"
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, 100)}"
+        return super()._print_Pow(expr)
+
+
+def generate(model: DerivedModel) -> GeneratedCode:
+    """The model file `<stem>_model.c` and its header."""
+    stem = c_stem(model.name)
+    names = {TIME: "t"}
+    names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
+    names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(model.parameters)})
+    printer = _Printer(names)
+    env = _environment()
+    context = dict(
+        m=model, stem=stem, guard=f"{stem.upper()}_MODEL_H",
+        n=len(model.states),
+        c_string=_c_string,
+        dependent=[(slot, printer.doprint(e)) for slot, e in model.dependent],
+        start=_block(printer, model.start), rhs=_block(printer, model.rhs),
+        jac=_block(printer, model.jacobian), columns=_block(printer, model.columns),
+        defaults=[_default(p.value) for p in model.parameters],
+        state_macros=[_macro(s.name) for s in model.states],
+        param_macros=[_macro(p.name) for p in model.parameters],
+    )
+    files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
+             f"{stem}_model.h": env.get_template("model.h.j2").render(context)}
+    return GeneratedCode(stem, files)
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.PackageLoader("dynco.compiler", "templates"),
+                              undefined=jinja2.StrictUndefined, trim_blocks=True,
+                              lstrip_blocks=True, keep_trailing_newline=True)
+
+
+def _block(printer: _Printer, block: CodeBlock) -> dict:
+    temps = [(printer.doprint(s), printer.doprint(e)) for s, e in block.temporaries]
+    results = [(slot, printer.doprint(e)) for slot, e in block.results]
+    text = " ".join(e for _, e in temps + results)
+    return {"temps": temps, "results": results,
+            "uses_t": bool(re.search(r"\bt\b", text)),
+            "uses_x": "x[" in text, "uses_p": "p[" in text}
+
+
+def _default(value: sympy.Expr) -> str:
+    return repr(float(value)) if not value.free_symbols else "0.0"
+
+
+def _macro(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]", "_", name.replace(".", "__"))
+
+
+def _c_string(text: str) -> str:
+    """A C string literal; dynco names are identifiers and dots, escaped anyway."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'

@@ -1,0 +1,82 @@
+"""derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from dynco.compiler.flatten import FlatParameter, FlatState
+from dynco.compiler.structure import OdeSystem
+from dynco.dsl import ir
+from dynco.dsl.expr import symbol
+from dynco.dsl.source import SourceLoc
+
+
+@dataclass
+class CodeBlock:
+    """Straight-line code: shared temporaries, then one expression per result slot."""
+
+    temporaries: list[tuple[sympy.Symbol, sympy.Expr]]
+    results: list[tuple[int, sympy.Expr]]
+    """(slot, expression): slot indexes the function's output array."""
+
+
+@dataclass
+class DerivedModel:
+    name: str
+    doc: str
+    loc: SourceLoc
+    states: list[FlatState]
+    parameters: list[FlatParameter]
+    n_free: int
+    column_names: list[str]
+    dependent: list[tuple[int, sympy.Expr]]
+    """(parameter index, value) evaluated in order after the free parameters are set."""
+    start: CodeBlock
+    rhs: CodeBlock
+    jacobian: CodeBlock
+    """Slots are column-major indices row + n*col of the structurally nonzero entries."""
+    columns: CodeBlock
+    experiment: ir.Experiment
+    sources: tuple[str, ...]
+
+
+def derive(ode: OdeSystem) -> DerivedModel:
+    """Substitute the assignments, differentiate, and share common subexpressions."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for sym, expr in ode.assignments:
+        values[sym] = expr.xreplace(values)
+    f = [values[d] for d in ode.derivatives]
+    x = [symbol(s.name) for s in ode.states]
+    n = len(x)
+    jac = [(row + n * col, _regular(sympy.diff(f[row], x[col])))
+           for col in range(n) for row in range(n)]
+    params = ode.parameters
+    n_free = sum(1 for p in params if p.free)
+    return DerivedModel(
+        name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
+        n_free=n_free, column_names=[name for name, _ in ode.columns],
+        dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
+        start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
+        rhs=shared_subexpressions(list(enumerate(f))),
+        jacobian=shared_subexpressions([(k, e) for k, e in jac if e != 0]),
+        columns=shared_subexpressions(
+            [(i, e.xreplace(values)) for i, (_, e) in enumerate(ode.columns)]),
+        experiment=ode.experiment, sources=ode.sources)
+
+
+def shared_subexpressions(results: list[tuple[int, sympy.Expr]]) -> CodeBlock:
+    """Common subexpression elimination over one function's results."""
+    if not results:
+        return CodeBlock([], [])
+    temps, reduced = sympy.cse([e for _, e in results],
+                               symbols=sympy.numbered_symbols("dy_t"), order="none")
+    return CodeBlock(temps, [(slot, e) for (slot, _), e in zip(results, reduced)])
+
+
+def _regular(expr: sympy.Expr) -> sympy.Expr:
+    """Derivatives of kinks and steps, taken as zero almost everywhere."""
+    expr = expr.replace(lambda e: isinstance(e, sympy.DiracDelta), lambda e: sympy.Integer(0))
+    expr = expr.replace(lambda e: isinstance(e, sympy.Heaviside),
+                        lambda e: sympy.Piecewise((1, e.args[0] > 0), (0, True)))
+    return expr.replace(lambda e: isinstance(e, sympy.Derivative), lambda e: sympy.Integer(0))

@@ -1,0 +1,145 @@
+"""flatten: hierarchical ModelIR -> FlatModel with dotted names and connections expanded."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy
+
+from dynco.dsl import ir
+from dynco.dsl.expr import names_in, symbol
+from dynco.dsl.source import SourceLoc
+
+
+@dataclass
+class FlatParameter:
+    name: str
+    value: sympy.Expr
+    """A number for a free parameter, an expression of other parameters otherwise."""
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+    @property
+    def free(self) -> bool:
+        return not self.value.free_symbols
+
+
+@dataclass
+class FlatState:
+    name: str
+    start: sympy.Expr
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+
+@dataclass
+class FlatVariable:
+    """An algebraic unknown; `alias` ones (component inputs and outputs) are not written out."""
+
+    name: str
+    expr: sympy.Expr | None
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+    alias: bool = False
+
+
+@dataclass
+class FlatOutput:
+    name: str
+    expr: sympy.Expr
+    unit: str | None
+    loc: SourceLoc
+
+
+@dataclass
+class FlatEquation:
+    lhs: sympy.Expr
+    rhs: sympy.Expr
+    text: str
+    loc: SourceLoc
+
+
+@dataclass
+class FlatModel:
+    name: str
+    doc: str
+    loc: SourceLoc
+    parameters: dict[str, FlatParameter] = field(default_factory=dict)
+    states: dict[str, FlatState] = field(default_factory=dict)
+    variables: dict[str, FlatVariable] = field(default_factory=dict)
+    outputs: dict[str, FlatOutput] = field(default_factory=dict)
+    equations: list[FlatEquation] = field(default_factory=list)
+    experiment: ir.Experiment = field(default_factory=ir.Experiment)
+    sources: tuple[str, ...] = ()
+
+
+def flatten(model: ir.ModelIR) -> FlatModel:
+    """Expand components into one namespace; top-level inputs become free parameters."""
+    flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment,
+                     sources=model.sources)
+    _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
+    for name, out in model.outputs.items():
+        flat.outputs[name] = FlatOutput(name, out.expr, out.unit, out.loc)
+    return flat
+
+
+def _renamer(prefix: str):
+    """A function that puts `prefix` in front of every name in an expression."""
+    def rename(expr: sympy.Expr) -> sympy.Expr:
+        if not prefix:
+            return expr
+        return expr.xreplace({symbol(n): symbol(prefix + n) for n in names_in(expr)})
+    return rename
+
+
+class _Flattener:
+    def __init__(self, flat: FlatModel) -> None:
+        self.flat = flat
+
+    def add(self, model: ir.ModelIR, prefix: str, connected: dict[str, sympy.Expr],
+            overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
+        """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
+        rename = _renamer(prefix)
+        param_values, start_values = overrides
+        for name, par in model.parameters.items():
+            value = param_values.get(name, rename(par.value))
+            self.flat.parameters[prefix + name] = FlatParameter(
+                prefix + name, value, par.unit, par.doc, par.loc)
+        for name, inp in model.inputs.items():
+            self.add_input(prefix + name, inp, connected.get(name), rename)
+        for name, st in model.states.items():
+            start = start_values.get(name, rename(st.start))
+            self.flat.states[prefix + name] = FlatState(prefix + name, start, st.unit, st.doc,
+                                                        st.loc)
+        for name, var in model.variables.items():
+            expr = None if var.expr is None else rename(var.expr)
+            self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,
+                                                              var.doc, var.loc)
+        if prefix:
+            for name, out in model.outputs.items():
+                self.flat.variables[prefix + name] = FlatVariable(
+                    prefix + name, rename(out.expr), out.unit, "", out.loc, alias=True)
+        for eq in model.equations:
+            self.flat.equations.append(
+                FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc))
+        for comp_name, component in model.components.items():
+            self.add_component(prefix, comp_name, component, model.connections, rename)
+
+    def add_input(self, name: str, inp: ir.Input, source: sympy.Expr | None, rename) -> None:
+        if source is not None:
+            self.flat.variables[name] = FlatVariable(name, source, inp.unit, inp.doc, inp.loc,
+                                                     alias=True)
+            return
+        value = sympy.Integer(0) if inp.value is None else rename(inp.value)
+        self.flat.parameters[name] = FlatParameter(name, value, inp.unit, inp.doc, inp.loc)
+
+    def add_component(self, prefix: str, comp_name: str, component: ir.Component,
+                      connections: list[ir.Connection], rename) -> None:
+        sub_prefix = f"{prefix}{comp_name}."
+        connected = {conn.target.partition(".")[2]: symbol(prefix + conn.source)
+                     for conn in connections if conn.target.partition(".")[0] == comp_name}
+        overrides = ({k: rename(o.value) for k, o in component.parameters.items()},
+                     {k: rename(o.value) for k, o in component.starts.items()})
+        self.add(component.model, sub_prefix, connected, overrides)

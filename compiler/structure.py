@@ -1,0 +1,224 @@
+"""structure: FlatModel -> OdeSystem, by matching, strongly connected components and solving.
+
+Every equation is matched to one unknown (a state derivative or an algebraic
+variable without a definition); the blocks of the dependency graph are then
+solved one by one in evaluation order (BLT). A block of several unknowns is
+solved when it is linear in derivatives and implicit variables; a cycle through
+defined variables is an algebraic loop and an error.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import networkx as nx
+import sympy
+from networkx.algorithms import bipartite
+from sympy.solvers.solveset import NonlinearError
+
+from dynco.compiler.flatten import FlatModel, FlatParameter, FlatState
+from dynco.dsl import ir
+from dynco.dsl.expr import der, symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+
+MAX_LINEAR_BLOCK = 12
+
+
+@dataclass
+class OdeSystem:
+    """x' = f(t, x, p): assignments evaluated in order give every derivative."""
+
+    name: str
+    doc: str
+    loc: SourceLoc
+    states: list[FlatState]
+    parameters: list[FlatParameter]
+    """Free parameters first (declaration order), then dependent ones in evaluation order."""
+    assignments: list[tuple[sympy.Symbol, sympy.Expr]]
+    derivatives: list[sympy.Symbol]
+    """The symbol that holds der(x) for each state, in state order."""
+    columns: list[tuple[str, sympy.Expr]]
+    """Top-level outputs, states, then written-out variables, as CSV columns."""
+    experiment: ir.Experiment
+    sources: tuple[str, ...]
+
+
+def derivative_symbol(state: str) -> sympy.Symbol:
+    """The symbol standing for der(state) once equations are solved."""
+    return symbol(f"der({state})")
+
+
+@dataclass
+class _Node:
+    symbol: sympy.Symbol
+    residual: sympy.Expr | None
+    """lhs - rhs of the matched equation; None for a defined variable."""
+    definition: sympy.Expr | None
+    loc: SourceLoc
+    label: str
+
+
+def analyse_structure(flat: FlatModel) -> OdeSystem:
+    """Sort and solve the flat equations into an explicit ODE."""
+    to_dummy = {der(symbol(s)): derivative_symbol(s) for s in flat.states}
+    residuals = [(eq, (eq.lhs - eq.rhs).xreplace(to_dummy)) for eq in flat.equations]
+    _check_derivatives_known(flat, residuals, to_dummy)
+    unknowns = {derivative_symbol(s): f"der({s})" for s in flat.states}
+    unknowns.update({symbol(n): n for n, v in flat.variables.items() if v.expr is None})
+    nodes = _match(flat, residuals, unknowns)
+    for name, var in flat.variables.items():
+        if var.expr is not None:
+            nodes[symbol(name)] = _Node(symbol(name), None, var.expr, var.loc, name)
+    assignments = _solve_in_order(nodes)
+    columns = [(n, out.expr) for n, out in flat.outputs.items()]
+    columns += [(n, symbol(n)) for n in flat.states]
+    columns += [(n, symbol(n)) for n, v in flat.variables.items() if not v.alias]
+    return OdeSystem(flat.name, flat.doc, flat.loc, list(flat.states.values()),
+                     _order_parameters(flat), assignments,
+                     [derivative_symbol(s) for s in flat.states], columns, flat.experiment,
+                     flat.sources)
+
+
+def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:
+    for eq, residual in residuals:
+        leftover = residual.atoms(der)
+        if leftover:
+            raise DyncoError(f"equation `{eq.text}` takes the derivative of "
+                             f"{leftover.pop().args[0]}, which is not a state", eq.loc,
+                             "der() applies to states only")
+
+
+def _match(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str]
+           ) -> dict[sympy.Symbol, _Node]:
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(residuals)), bipartite=0)
+    graph.add_nodes_from(unknowns, bipartite=1)
+    for index, (eq, residual) in enumerate(residuals):
+        present = residual.free_symbols & unknowns.keys()
+        if not present:
+            raise DyncoError(f"equation `{eq.text}` contains no derivative and no undefined "
+                             "variable, so it determines nothing", eq.loc,
+                             "an algebraic constraint between states needs a DAE solver; "
+                             "define a variable, or remove the equation")
+        graph.add_edges_from((index, u) for u in present)
+    matching = bipartite.maximum_matching(graph, top_nodes=range(len(residuals)))
+    for index, (eq, residual) in enumerate(residuals):
+        if index not in matching:
+            _raise_surplus(flat, residuals, index, matching, unknowns)
+    for unknown, label in unknowns.items():
+        if unknown not in matching:
+            _raise_undetermined(flat, residuals, unknown, label)
+    return {u: _Node(u, residuals[matching[u]][1], None, residuals[matching[u]][0].loc,
+                     unknowns[u])
+            for u in unknowns}
+
+
+def _raise_surplus(flat, residuals, index, matching, unknowns) -> None:
+    eq, residual = residuals[index]
+    present = sorted(unknowns[u] for u in residual.free_symbols & unknowns.keys())
+    for u in residual.free_symbols & unknowns.keys():
+        other = residuals[matching[u]][0] if u in matching else None
+        if other is not None and unknowns[u].startswith("der("):
+            raise DyncoError(
+                f"state {unknowns[u][4:-1]} has two equations: `{other.text}` "
+                f"(line {other.loc.line}) and `{eq.text}`", eq.loc,
+                "each state needs exactly one equation for its derivative")
+    raise DyncoError(f"equation `{eq.text}` is one too many: {', '.join(present)} "
+                     "are already determined by other equations", eq.loc,
+                     "remove it, or declare the unknown it should determine")
+
+
+def _raise_undetermined(flat, residuals, unknown, label) -> None:
+    mentioned = [eq for eq, r in residuals if unknown in r.free_symbols]
+    if label.startswith("der("):
+        state = flat.states[label[4:-1]]
+        if not mentioned:
+            raise DyncoError(f"state {state.name} has no equation", state.loc,
+                             f"add an equation with der({state.name}), e.g. "
+                             f"`der({state.name}) = ...`")
+        where = state.loc
+    else:
+        var = flat.variables[label]
+        if not mentioned:
+            raise DyncoError(f"variable {label} has no definition and appears in no equation",
+                             var.loc, f"give it `expr:` or add an equation for {label}")
+        where = var.loc
+    lines = ", ".join(str(eq.loc.line) for eq in mentioned)
+    raise DyncoError(f"{label} is not determined: the equations it appears in (lines {lines}) "
+                     "are all used for other unknowns", where,
+                     "the model has fewer equations than unknowns")
+
+
+def _solve_in_order(nodes: dict[sympy.Symbol, _Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+    graph = nx.DiGraph()
+    graph.add_nodes_from(nodes)
+    for sym, node in nodes.items():
+        expr = node.residual if node.residual is not None else node.definition
+        graph.add_edges_from((dep, sym) for dep in expr.free_symbols & nodes.keys()
+                             if dep != sym or node.residual is None)
+    condensed = nx.condensation(graph)
+    assignments: list[tuple[sympy.Symbol, sympy.Expr]] = []
+    for block_id in nx.topological_sort(condensed):
+        members = sorted(condensed.nodes[block_id]["members"], key=lambda s: s.name)
+        assignments.extend(_solve_block([nodes[m] for m in members]))
+    return assignments
+
+
+def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+    if len(block) == 1 and block[0].residual is None:
+        node = block[0]
+        if node.symbol in node.definition.free_symbols:
+            raise DyncoError(f"algebraic loop: {node.label} is defined in terms of itself",
+                             node.loc, "break the loop, or make one of its quantities a state")
+        return [(node.symbol, node.definition)]
+    if any(node.residual is None for node in block) or len(block) > MAX_LINEAR_BLOCK:
+        _raise_loop(block)
+    unknowns = [node.symbol for node in block]
+    try:
+        matrix, rhs = sympy.linear_eq_to_matrix([node.residual for node in block], unknowns)
+    except NonlinearError:
+        matrix = None
+    if matrix is None or any(matrix.has(u) or rhs.has(u) for u in unknowns):
+        if len(block) == 1:
+            node = block[0]
+            raise DyncoError(f"the equation for {node.label} cannot be solved for it: "
+                             f"{node.label} does not appear linearly", node.loc,
+                             f"rewrite the equation so that {node.label} appears linearly, "
+                             "e.g. `der(x) = ...`")
+        _raise_loop(block)
+    if len(block) == 1:
+        if matrix[0, 0] == 0:
+            _raise_singular(block)
+        return [(unknowns[0], rhs[0] / matrix[0, 0])]
+    if matrix.det() == 0:
+        _raise_singular(block)
+    return list(zip(unknowns, matrix.LUsolve(rhs)))
+
+
+def _raise_singular(block: list[_Node]) -> None:
+    raise DyncoError(f"the equations for {', '.join(n.label for n in block)} are singular",
+                     block[0].loc, "they do not determine these unknowns")
+
+
+def _raise_loop(block: list[_Node]) -> None:
+    names = ", ".join(node.label for node in block)
+    raise DyncoError(f"algebraic loop among {names}", block[0].loc,
+                     "each of these is computed from the others; break the cycle, e.g. by "
+                     "making one of them a state or solving the loop by hand")
+
+
+def _order_parameters(flat: FlatModel) -> list[FlatParameter]:
+    free = [p for p in flat.parameters.values() if p.free]
+    dependent = {symbol(p.name): p for p in flat.parameters.values() if not p.free}
+    graph = nx.DiGraph()
+    graph.add_nodes_from(dependent)
+    for sym, par in dependent.items():
+        graph.add_edges_from((dep, sym) for dep in par.value.free_symbols & dependent.keys())
+    try:
+        order = list(nx.lexicographical_topological_sort(graph, key=lambda s: s.name))
+    except nx.NetworkXUnfeasible:
+        cycle = nx.find_cycle(graph)
+        first = dependent[cycle[0][0]]
+        raise DyncoError("parameters defined in a circle: " +
+                         " -> ".join(str(a) for a, _ in cycle), first.loc,
+                         "give one of them a number") from None
+    return free + [dependent[s] for s in order]

@@ -1,0 +1,223 @@
+"""units: dimension check of every equation (pint), values converted to coherent SI.
+
+Rules for literal numbers, because a literal may carry an implicit unit:
+* an integer or rational factor (4*beta, 1/2*m*v^2) is dimensionless;
+* a decimal factor (0.5*pi*time) takes whatever unit its product needs;
+* a bare number in a sum, comparison, if_else, min or max (x + 1, time <= 1)
+  takes the unit of the other operands.
+Symbols without a declared unit take whatever unit they need.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
+
+import pint
+import sympy
+
+from dynco.compiler.flatten import FlatModel
+from dynco.dsl.expr import TIME, der, symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+
+Dim = tuple[tuple[str, Fraction], ...]
+"""A dimension: sorted (base dimension, exponent) pairs; () is dimensionless."""
+DIMENSIONLESS: Dim = ()
+FREE = None
+"""The dimension of something whose unit is open (an undeclared symbol, a decimal factor)."""
+
+_SI_SYMBOLS = {"[length]": "m", "[mass]": "kg", "[time]": "s", "[current]": "A",
+               "[temperature]": "K", "[substance]": "mol", "[luminosity]": "cd"}
+_SAME_DIM_FUNCS = (sympy.Abs, sympy.Min, sympy.Max, sympy.floor, sympy.ceiling)
+
+
+@lru_cache(maxsize=1)
+def _registry() -> pint.UnitRegistry:
+    return pint.UnitRegistry()
+
+
+def check_units(flat: FlatModel) -> FlatModel:
+    """Raise a located DyncoError on any dimension mismatch; values become SI."""
+    dims = {TIME.name: (("[time]", Fraction(1)),)}
+    tables = (flat.parameters, flat.states, flat.variables, flat.outputs)
+    for table in tables:
+        for item in table.values():
+            if item.unit is not None:
+                dims[item.name], factor = parse_unit(item.unit, item.loc)
+                _to_si(item, factor)
+    checker = _Checker(dims)
+    for eq in flat.equations:
+        checker.equal(eq.lhs, eq.rhs, f"equation `{eq.text}`", eq.loc)
+    for name, var in flat.variables.items():
+        if var.expr is not None:
+            checker.equal(symbol(name), var.expr, f"the definition of {name}",
+                          var.loc)
+    for name, out in flat.outputs.items():
+        checker.equal(symbol(name), out.expr, f"output {name}", out.loc)
+    for name, par in flat.parameters.items():
+        if not par.free:
+            checker.equal(symbol(name), par.value, f"the value of {name}",
+                          par.loc)
+    return flat
+
+
+def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
+    """The dimension of a unit string and its factor to coherent SI."""
+    reg = _registry()
+    try:
+        quantity = reg.Quantity(1.0, text)
+        base = quantity.to_base_units()
+    except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError) as exc:
+        raise DyncoError(f"unknown unit {text!r}: {exc}", loc,
+                         "write units like kg, N*s/m, m^3, Pa, rad/s") from None
+    if reg.Quantity(0.0, text).to_base_units().magnitude != 0:
+        raise DyncoError(f"unit {text!r} has an offset from SI", loc, "use K instead")
+    dim = tuple(sorted((name, Fraction(exp).limit_denominator(1000))
+                       for name, exp in quantity.dimensionality.items() if exp))
+    return dim, float(base.magnitude)
+
+
+def _to_si(item, factor: float) -> None:
+    """Scale a numeric value or start value given in a non-SI unit to SI."""
+    if factor == 1.0:
+        return
+    for attr in ("value", "start"):
+        value = getattr(item, attr, None)
+        if value is not None and not value.free_symbols:
+            setattr(item, attr, sympy.Float(float(value) * factor, 17))
+
+
+def describe(dim: Dim) -> str:
+    """A dimension in SI base units, e.g. kg*m/s^2."""
+    if not dim:
+        return "dimensionless (1)"
+    num = [_power(_SI_SYMBOLS.get(b, b), e) for b, e in dim if e > 0]
+    den = [_power(_SI_SYMBOLS.get(b, b), -e) for b, e in dim if e < 0]
+    text = "*".join(num) or "1"
+    if den:
+        text += "/" + (den[0] if len(den) == 1 else "(" + "*".join(den) + ")")
+    return text
+
+
+def _power(symbol: str, exp: Fraction) -> str:
+    if exp == 1:
+        return symbol
+    return f"{symbol}^{exp}" if exp.denominator == 1 else f"{symbol}^({exp})"
+
+
+def _mul(a: Dim, b: Dim, scale: Fraction = Fraction(1)) -> Dim:
+    total: dict[str, Fraction] = dict(a)
+    for name, exp in b:
+        total[name] = total.get(name, Fraction(0)) + exp * scale
+    return tuple(sorted((n, e) for n, e in total.items() if e))
+
+
+def _pow(a: Dim, exp: Fraction) -> Dim:
+    return tuple((n, e * exp) for n, e in a if e * exp)
+
+
+class _Mismatch(Exception):
+    def __init__(self, left: sympy.Expr, left_dim: Dim, right: sympy.Expr, right_dim: Dim):
+        super().__init__()
+        self.sides = ((left, left_dim), (right, right_dim))
+
+
+class _Checker:
+    def __init__(self, dims: dict[str, Dim]) -> None:
+        self.dims = dims
+
+    def equal(self, lhs: sympy.Expr, rhs: sympy.Expr, what: str, loc: SourceLoc) -> None:
+        try:
+            self.same([lhs, rhs])
+        except _Mismatch as exc:
+            (a, da), (b, db) = exc.sides
+            raise DyncoError(
+                f"unit mismatch in {what}: `{_show(a)}` is {describe(da)} but `{_show(b)}` is "
+                f"{describe(db)}", loc,
+                "check the units declared for the names in it; a numeric coefficient that "
+                "carries a unit can be written as a parameter with that unit") from None
+        except (ValueError, TypeError):
+            raise DyncoError(f"cannot work out the units of {what}", loc,
+                             "powers of quantities with units need constant exponents") from None
+
+    def same(self, exprs) -> Dim | None:
+        """The common dimension of `exprs` (bare numbers adapt), or raise _Mismatch."""
+        found: tuple[sympy.Expr, Dim] | None = None
+        for expr in exprs:
+            if expr.is_Number:
+                continue
+            dim = self.dim(expr)
+            if dim is FREE:
+                continue
+            if found is None:
+                found = (expr, dim)
+            elif found[1] != dim:
+                raise _Mismatch(found[0], found[1], expr, dim)
+        return found[1] if found else FREE
+
+    def dim(self, expr: sympy.Expr) -> Dim | None:
+        if expr.is_Number:
+            return DIMENSIONLESS if expr.is_Rational else FREE
+        if expr.is_Symbol:
+            return self.dims.get(expr.name, FREE)
+        if isinstance(expr, sympy.NumberSymbol) or expr in (sympy.true, sympy.false):
+            return DIMENSIONLESS
+        if isinstance(expr, der):
+            inner = self.dim(expr.args[0])
+            return FREE if inner is FREE else _mul(inner, self.dims[TIME.name], Fraction(-1))
+        if expr.is_Add:
+            return self.same(expr.args)
+        if expr.is_Mul:
+            return self.product(expr.args)
+        if expr.is_Pow:
+            return self.power(*expr.args)
+        if isinstance(expr, sympy.Piecewise):
+            for _, cond in expr.args:
+                self.dim(cond)
+            return self.same([value for value, _ in expr.args])
+        if isinstance(expr, sympy.core.relational.Relational):
+            self.same(expr.args)
+            return DIMENSIONLESS
+        if isinstance(expr, (sympy.And, sympy.Or, sympy.Not)):
+            for arg in expr.args:
+                self.dim(arg)
+            return DIMENSIONLESS
+        if isinstance(expr, _SAME_DIM_FUNCS):
+            return self.same(expr.args)
+        if isinstance(expr, sympy.atan2):
+            self.same(expr.args)
+            return DIMENSIONLESS
+        if isinstance(expr, sympy.sign):
+            self.dim(expr.args[0])
+            return DIMENSIONLESS
+        for arg in expr.args:
+            self.require_dimensionless(arg, expr)
+        return DIMENSIONLESS
+
+    def product(self, factors) -> Dim | None:
+        total: Dim = DIMENSIONLESS
+        for factor in factors:
+            dim = self.dim(factor)
+            if dim is FREE:
+                return FREE
+            total = _mul(total, dim)
+        return total
+
+    def power(self, base: sympy.Expr, exponent: sympy.Expr) -> Dim | None:
+        self.require_dimensionless(exponent, base ** exponent)
+        base_dim = self.dim(base)
+        if base_dim is FREE or base_dim == DIMENSIONLESS:
+            return base_dim
+        if not exponent.is_Number:
+            raise ValueError("symbolic exponent of a quantity with a unit")
+        return _pow(base_dim, Fraction(str(exponent)) if exponent.is_Rational
+                    else Fraction(float(exponent)).limit_denominator(1000))
+
+    def require_dimensionless(self, arg: sympy.Expr, context: sympy.Expr) -> None:
+        dim = self.dim(arg)
+        if dim not in (FREE, DIMENSIONLESS):
+            raise _Mismatch(arg, dim, context, DIMENSIONLESS)
+
+
+def _show(expr: sympy.Expr) -> str:
+    text = sympy.sstr(expr).replace("**", "^")
+    return text if len(text) <= 60 else text[:57] + "..."

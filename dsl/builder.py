@@ -1,0 +1,142 @@
+"""The Python DSL: build the same ModelIR as a YAML file, from Python code.
+
+    m = Model("Tank")
+    A = m.parameter("A", 2.0, unit="m^2")
+    h = m.state("h", start=1.0, unit="m")
+    m.equation(A * der(h), -0.1 * sqrt(h))
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import sympy
+
+from dynco.dsl import ir
+from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.dsl.validate import validate
+from dynco.dsl.yaml_front import load_model_file
+
+Value = float | int | str | sympy.Expr
+
+
+def _caller() -> SourceLoc:
+    """The user's line that called into the DSL."""
+    frame = sys._getframe(1)
+    here = frame.f_code.co_filename
+    while frame is not None and frame.f_code.co_filename == here:
+        frame = frame.f_back
+    return SourceLoc(frame.f_code.co_filename, frame.f_lineno, 1) if frame else SourceLoc("<python>")
+
+
+class ComponentRef:
+    """A component instance; `plant.y` is the symbol of its member y."""
+
+    def __init__(self, name: str) -> None:
+        self._name = name
+
+    def __getattr__(self, member: str) -> sympy.Symbol:
+        if member.startswith("_"):
+            raise AttributeError(member)
+        return symbol(f"{self._name}.{member}")
+
+
+class Model:
+    """A model under construction; `build()` returns the validated ModelIR."""
+
+    def __init__(self, name: str, doc: str = "") -> None:
+        self._ir = ir.ModelIR(name=name, loc=_caller(), doc=doc)
+
+    def parameter(self, name: str, value: Value, unit: str | None = None,
+                  doc: str = "") -> sympy.Symbol:
+        loc = _caller()
+        self._ir.parameters[name] = ir.Parameter(name, _expr(value, loc), unit, doc, loc)
+        return symbol(name)
+
+    def input(self, name: str, value: Value | None = None, unit: str | None = None,
+              doc: str = "") -> sympy.Symbol:
+        loc = _caller()
+        default = None if value is None else _expr(value, loc)
+        self._ir.inputs[name] = ir.Input(name, default, unit, doc, loc)
+        return symbol(name)
+
+    def state(self, name: str, start: Value = 0, unit: str | None = None,
+              doc: str = "") -> sympy.Symbol:
+        loc = _caller()
+        self._ir.states[name] = ir.State(name, _expr(start, loc), unit, doc, loc)
+        return symbol(name)
+
+    def variable(self, name: str, expr: Value | None = None, unit: str | None = None,
+                 doc: str = "") -> sympy.Symbol:
+        loc = _caller()
+        value = None if expr is None else _expr(expr, loc)
+        self._ir.variables[name] = ir.Variable(name, value, unit, doc, loc)
+        return symbol(name)
+
+    def output(self, name: str, expr: Value, unit: str | None = None) -> sympy.Symbol:
+        loc = _caller()
+        self._ir.outputs[name] = ir.Output(name, _expr(expr, loc), unit, loc)
+        return symbol(name)
+
+    def equation(self, lhs: Value, rhs: Value | None = None) -> None:
+        """`equation(lhs, rhs)`, or `equation("lhs = rhs")` in the file syntax."""
+        loc = _caller()
+        if rhs is None:
+            if not isinstance(lhs, str):
+                raise DyncoError("equation() takes lhs and rhs, or one string 'lhs = rhs'", loc)
+            left, right = parse_equation(lhs, loc)
+            text = lhs
+        else:
+            left, right = _expr(lhs, loc), _expr(rhs, loc)
+            text = f"{sympy.sstr(left)} = {sympy.sstr(right)}".replace("**", "^")
+        self._ir.equations.append(ir.Equation(left, right, text, loc))
+
+    def component(self, name: str, model: "Model | str | Path",
+                  parameters: dict[str, Value] | None = None,
+                  start: dict[str, Value] | None = None) -> ComponentRef:
+        loc = _caller()
+        sub = model.build() if isinstance(model, Model) else _load(model, loc)
+        self._ir.components[name] = ir.Component(
+            name, sub, {k: ir.Override(_expr(v, loc), loc) for k, v in (parameters or {}).items()},
+            {k: ir.Override(_expr(v, loc), loc) for k, v in (start or {}).items()}, loc)
+        self._ir.sources = tuple(dict.fromkeys(self._ir.sources + sub.sources))
+        return ComponentRef(name)
+
+    def connect(self, source: sympy.Symbol | str, target: sympy.Symbol | str) -> None:
+        self._ir.connections.append(ir.Connection(_name(source), _name(target), _caller()))
+
+    def experiment(self, **settings: Value) -> None:
+        loc = _caller()
+        for key, value in settings.items():
+            if key == "solver":
+                self._ir.experiment.solver = str(value)
+            elif hasattr(self._ir.experiment, key):
+                setattr(self._ir.experiment, key, evaluate_constant(value, loc))
+            else:
+                raise DyncoError(f"unknown experiment setting {key!r}", loc,
+                                 "use stop_time, rtol, atol, output_interval or solver")
+
+    def build(self) -> ir.ModelIR:
+        return validate(self._ir)
+
+
+def _expr(value: Value, loc: SourceLoc) -> sympy.Expr:
+    if isinstance(value, str):
+        return parse_expression(value, loc)
+    if isinstance(value, sympy.Basic):
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise DyncoError(f"expected a number or an expression, got {value!r}", loc)
+    evaluate_constant(value, loc)
+    return sympy.Integer(value) if isinstance(value, int) else sympy.Float(value)
+
+
+def _name(ref: sympy.Symbol | str) -> str:
+    return ref if isinstance(ref, str) else ref.name
+
+
+def _load(path: str | Path, loc: SourceLoc) -> ir.ModelIR:
+    if not Path(path).is_file():
+        raise DyncoError(f"component model file {str(path)!r} not found", loc)
+    return validate(load_model_file(path))

@@ -1,0 +1,125 @@
+"""ModelIR: the hierarchical model as written, with source locations kept."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy
+
+from dynco.dsl.source import SourceLoc
+
+
+@dataclass
+class Parameter:
+    name: str
+    value: sympy.Expr
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+
+@dataclass
+class Input:
+    """A signal the model receives; `value` (if any) is held when it is not connected."""
+
+    name: str
+    value: sympy.Expr | None
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+
+@dataclass
+class State:
+    name: str
+    start: sympy.Expr
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+
+@dataclass
+class Variable:
+    """An algebraic unknown: defined by `expr`, or solved from the equations when None."""
+
+    name: str
+    expr: sympy.Expr | None
+    unit: str | None
+    doc: str
+    loc: SourceLoc
+
+
+@dataclass
+class Output:
+    name: str
+    expr: sympy.Expr
+    unit: str | None
+    loc: SourceLoc
+
+
+@dataclass
+class Equation:
+    lhs: sympy.Expr
+    rhs: sympy.Expr
+    text: str
+    loc: SourceLoc
+
+
+@dataclass
+class Override:
+    """A value given to a component's parameter or state start by its parent."""
+
+    value: sympy.Expr
+    loc: SourceLoc
+
+
+@dataclass
+class Component:
+    name: str
+    model: "ModelIR"
+    parameters: dict[str, Override]
+    starts: dict[str, Override]
+    loc: SourceLoc
+
+
+@dataclass
+class Connection:
+    """`source -> target`: target is a component input, source any signal in scope."""
+
+    source: str
+    target: str
+    loc: SourceLoc
+
+
+@dataclass
+class Experiment:
+    stop_time: float = 1.0
+    rtol: float = 1e-6
+    atol: float = 1e-8
+    output_interval: float | None = None
+    solver: str = "bdf"
+
+
+@dataclass
+class ModelIR:
+    name: str
+    loc: SourceLoc
+    doc: str = ""
+    parameters: dict[str, Parameter] = field(default_factory=dict)
+    inputs: dict[str, Input] = field(default_factory=dict)
+    states: dict[str, State] = field(default_factory=dict)
+    variables: dict[str, Variable] = field(default_factory=dict)
+    outputs: dict[str, Output] = field(default_factory=dict)
+    equations: list[Equation] = field(default_factory=list)
+    components: dict[str, Component] = field(default_factory=dict)
+    connections: list[Connection] = field(default_factory=list)
+    experiment: Experiment = field(default_factory=Experiment)
+    sources: tuple[str, ...] = ()
+    """Every file the model was read from, itself first (for build caching)."""
+
+    def signal_names(self) -> dict[str, SourceLoc]:
+        """Every name this model declares, with where it was declared."""
+        names: dict[str, SourceLoc] = {}
+        for table in (self.parameters, self.inputs, self.states, self.variables,
+                      self.outputs, self.components):
+            names.update({name: item.loc for name, item in table.items()})
+        return names

@@ -1,0 +1,301 @@
+"""YAML front end: a model file (and the component files it names) -> ModelIR."""
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+
+import sympy
+import yaml
+from yaml.constructor import SafeConstructor
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from dynco.dsl import ir
+from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression
+from dynco.dsl.source import DyncoError, SourceLoc
+
+TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
+                  "equations", "components", "connect", "experiment")
+PARAMETER_KEYS = ("value", "unit", "doc")
+INPUT_KEYS = ("value", "unit", "doc")
+STATE_KEYS = ("start", "unit", "doc")
+VARIABLE_KEYS = ("expr", "unit", "doc")
+OUTPUT_KEYS = ("expr", "unit")
+COMPONENT_KEYS = ("model", "parameters", "start", "doc")
+CONNECT_KEYS = ("from", "to")
+EXPERIMENT_KEYS = ("stop_time", "rtol", "atol", "output_interval", "solver")
+SOLVERS = ("bdf", "adams")
+LIBRARY = Path(__file__).resolve().parent.parent / "models"
+
+
+def load_model_file(path: str | Path) -> ir.ModelIR:
+    """Parse a model file and every component file it includes."""
+    return _Reader().read(Path(path), stack=())
+
+
+class _Reader:
+    """Reads files once each; `stack` is the chain of files being included."""
+
+    def __init__(self) -> None:
+        self._done: dict[Path, ir.ModelIR] = {}
+
+    def read(self, path: Path, stack: tuple[Path, ...]) -> ir.ModelIR:
+        resolved = path.resolve()
+        if resolved in self._done:
+            return self._done[resolved]
+        root = _compose(path)
+        model = _Model(self, path, stack + (resolved,)).build(root)
+        self._done[resolved] = model
+        return model
+
+
+def _compose(path: Path) -> MappingNode:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DyncoError(f"cannot read model file: {exc}", SourceLoc(str(path))) from None
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        loc = SourceLoc(str(path), mark.line + 1, mark.column + 1) if mark else SourceLoc(str(path))
+        raise DyncoError(f"YAML syntax error: {exc.problem or exc.context}", loc,
+                         "check indentation, colons and quoting around this place") from None
+    except yaml.YAMLError as exc:
+        raise DyncoError(f"YAML error: {exc}", SourceLoc(str(path))) from None
+    if not isinstance(root, MappingNode):
+        raise DyncoError("a model file must be a mapping with a `model:` key",
+                         _loc(str(path), root) if root else SourceLoc(str(path), 1, 1))
+    return root
+
+
+def _loc(file: str, node: Node) -> SourceLoc:
+    quoted = isinstance(node, ScalarNode) and node.style in ("'", '"')
+    return SourceLoc(file, node.start_mark.line + 1, node.start_mark.column + 1 + quoted)
+
+
+class _Model:
+    """Turns the node tree of one file into a ModelIR."""
+
+    def __init__(self, reader: _Reader, path: Path, stack: tuple[Path, ...]):
+        self.reader = reader
+        self.path = path
+        self.file = str(path)
+        self.stack = stack
+
+    # -- node helpers -------------------------------------------------------
+    def loc(self, node: Node) -> SourceLoc:
+        return _loc(self.file, node)
+
+    def entries(self, node: Node, what: str, allowed: tuple[str, ...] | None = None
+                ) -> list[tuple[str, Node, Node]]:
+        """The (key, key node, value node) triples of a mapping, keys unique."""
+        if isinstance(node, ScalarNode) and node.value == "" and node.tag.endswith("null"):
+            return []
+        if not isinstance(node, MappingNode):
+            raise DyncoError(f"{what} must be a mapping (name: ...)", self.loc(node))
+        seen: dict[str, Node] = {}
+        out = []
+        for key_node, value_node in node.value:
+            key = self.scalar(key_node, f"a key in {what}")
+            if not isinstance(key, str):
+                key = str(key)
+            if key in seen:
+                first = self.loc(seen[key])
+                raise DyncoError(f"duplicate name {key!r} in {what}", self.loc(key_node),
+                                 f"it is first defined at line {first.line}")
+            if allowed is not None and key not in allowed:
+                raise DyncoError(f"unknown key {key!r} in {what}", self.loc(key_node),
+                                 _suggest(key, allowed))
+            seen[key] = key_node
+            out.append((key, key_node, value_node))
+        return out
+
+    def scalar(self, node: Node, what: str):
+        if not isinstance(node, ScalarNode):
+            raise DyncoError(f"{what} must be a single value, not a list or mapping",
+                             self.loc(node))
+        return SafeConstructor().construct_object(node)
+
+    def text(self, node: Node, what: str) -> str:
+        value = self.scalar(node, what)
+        if isinstance(value, bool) or value is None:
+            raise DyncoError(f"{what} must be an expression, got {node.value!r}", self.loc(node))
+        return str(value)
+
+    def expression(self, node: Node, what: str):
+        return parse_expression(self.text(node, what), self.loc(node))
+
+    def number(self, node: Node, what: str) -> float:
+        value = self.scalar(node, what)
+        return evaluate_constant(value, self.loc(node))
+
+    def fields(self, node: Node, what: str, allowed: tuple[str, ...], shorthand: str
+               ) -> tuple[dict[str, Node], SourceLoc]:
+        """A declaration's fields; a bare scalar is shorthand for the field `shorthand`."""
+        if isinstance(node, MappingNode):
+            return {key: value for key, _, value in self.entries(node, what, allowed)}, self.loc(node)
+        if isinstance(node, ScalarNode) and node.tag.endswith("null"):
+            return {}, self.loc(node)
+        return {shorthand: node}, self.loc(node)
+
+    def doc(self, fields: dict[str, Node], what: str) -> str:
+        return self.text(fields["doc"], f"doc of {what}") if "doc" in fields else ""
+
+    def unit(self, fields: dict[str, Node], what: str) -> str | None:
+        return self.text(fields["unit"], f"unit of {what}") if "unit" in fields else None
+
+    def value_expr(self, fields: dict[str, Node], key: str, what: str):
+        """A numeric field that may also be an expression of parameters; None if absent."""
+        if key not in fields:
+            return None
+        return self.expression(fields[key], f"{key} of {what}")
+
+    # -- sections -----------------------------------------------------------
+    def build(self, root: MappingNode) -> ir.ModelIR:
+        sections = {key: (key_node, value) for key, key_node, value in
+                    self.entries(root, "the model file", TOP_LEVEL_KEYS)}
+        if "model" not in sections:
+            raise DyncoError("the model file has no `model:` key naming the model",
+                             self.loc(root), "start the file with `model: MyModel`")
+        name = self.text(sections["model"][1], "the model name")
+        model = ir.ModelIR(name=name, loc=self.loc(sections["model"][1]))
+        for key, (_, node) in sections.items():
+            if key != "model":
+                getattr(self, f"read_{key}")(model, node)
+        files = [str(p) for p in self.stack[-1:]]
+        for component in model.components.values():
+            files.extend(f for f in component.model.sources if f not in files)
+        model.sources = tuple(files)
+        return model
+
+    def read_doc(self, model: ir.ModelIR, node: Node) -> None:
+        model.doc = self.text(node, "doc")
+
+    def read_parameters(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "parameters"):
+            fields, loc = self.fields(value, f"parameter {name}", PARAMETER_KEYS, "value")
+            if "value" not in fields:
+                raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
+                                 "write `value: <number>`")
+            model.parameters[name] = ir.Parameter(
+                name, self.value_expr(fields, "value", f"parameter {name}"),
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_inputs(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "inputs"):
+            fields, _ = self.fields(value, f"input {name}", INPUT_KEYS, "value")
+            model.inputs[name] = ir.Input(
+                name, self.value_expr(fields, "value", f"input {name}"),
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_states(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "states"):
+            fields, _ = self.fields(value, f"state {name}", STATE_KEYS, "start")
+            start = self.value_expr(fields, "start", f"state {name}")
+            model.states[name] = ir.State(
+                name, sympy.Integer(0) if start is None else start,
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_variables(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "variables"):
+            fields, _ = self.fields(value, f"variable {name}", VARIABLE_KEYS, "expr")
+            expr = self.expression(fields["expr"], f"variable {name}") if "expr" in fields else None
+            model.variables[name] = ir.Variable(
+                name, expr, self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_outputs(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "outputs"):
+            fields, _ = self.fields(value, f"output {name}", OUTPUT_KEYS, "expr")
+            if "expr" not in fields:
+                raise DyncoError(f"output {name!r} has no expression", self.loc(key_node),
+                                 f"write `{name}: <expression>`")
+            model.outputs[name] = ir.Output(
+                name, self.expression(fields["expr"], f"output {name}"),
+                self.unit(fields, name), self.loc(key_node))
+
+    def read_equations(self, model: ir.ModelIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("equations must be a list (- lhs = rhs)", self.loc(node))
+        for item in node.value:
+            text = self.text(item, "an equation")
+            lhs, rhs = parse_equation(text, self.loc(item))
+            model.equations.append(ir.Equation(lhs, rhs, text, self.loc(item)))
+
+    def read_components(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "components"):
+            fields, _ = self.fields(value, f"component {name}", COMPONENT_KEYS, "model")
+            if "model" not in fields:
+                raise DyncoError(f"component {name!r} names no model file", self.loc(key_node),
+                                 "write `model: path/to/model.yaml`")
+            sub = self.include(fields["model"])
+            model.components[name] = ir.Component(
+                name, sub, self.overrides(fields.get("parameters"), f"parameters of {name}"),
+                self.overrides(fields.get("start"), f"start values of {name}"), self.loc(key_node))
+
+    def overrides(self, node: Node | None, what: str) -> dict[str, ir.Override]:
+        if node is None:
+            return {}
+        return {key: ir.Override(self.expression(value, f"{key} in {what}"), self.loc(key_node))
+                for key, key_node, value in self.entries(node, what)}
+
+    def include(self, node: Node) -> ir.ModelIR:
+        target = self.text(node, "a component's model file")
+        path = _resolve_component(self.path, target)
+        if path is None:
+            raise DyncoError(f"component model file {target!r} not found", self.loc(node),
+                             f"paths are relative to {self.path.parent}/ or to the model library")
+        if path.resolve() in self.stack:
+            chain = " -> ".join(p.name for p in self.stack + (path.resolve(),))
+            raise DyncoError(f"model file includes itself: {chain}", self.loc(node),
+                             "a component may not contain the model that contains it")
+        return self.reader.read(path, self.stack)
+
+    def read_connect(self, model: ir.ModelIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("connect must be a list of `source -> target`", self.loc(node))
+        for item in node.value:
+            model.connections.append(self.connection(item))
+
+    def connection(self, item: Node) -> ir.Connection:
+        if isinstance(item, MappingNode):
+            fields = {key: value for key, _, value in self.entries(item, "a connection", CONNECT_KEYS)}
+            if set(fields) != set(CONNECT_KEYS):
+                raise DyncoError("a connection needs both `from` and `to`", self.loc(item))
+            ends = [fields["from"], fields["to"]]
+            return ir.Connection(self.text(ends[0], "from"), self.text(ends[1], "to"),
+                                 self.loc(ends[0]))
+        text = self.text(item, "a connection")
+        parts = [part.strip() for part in text.split("->")]
+        if len(parts) != 2 or not all(parts):
+            raise DyncoError(f"cannot read connection {text!r}", self.loc(item),
+                             "write `source -> component.input`, e.g. `ctrl.u -> plant.u`")
+        return ir.Connection(parts[0], parts[1], self.loc(item))
+
+    def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
+        exp = model.experiment
+        for key, _, value in self.entries(node, "experiment", EXPERIMENT_KEYS):
+            if key == "solver":
+                solver = self.text(value, "solver").lower()
+                if solver not in SOLVERS:
+                    raise DyncoError(f"unknown solver {solver!r}", self.loc(value),
+                                     f"choose one of {', '.join(SOLVERS)}")
+                exp.solver = solver
+                continue
+            number = self.number(value, key)
+            if number <= 0:
+                raise DyncoError(f"{key} must be positive, got {number:g}", self.loc(value))
+            setattr(exp, key, number)
+
+
+def _resolve_component(including: Path, target: str) -> Path | None:
+    for base in (including.parent, LIBRARY):
+        for candidate in (base / target, base / f"{target}.yaml"):
+            if candidate.is_file():
+                return candidate
+    return None
+
+
+def _suggest(key: str, allowed: tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(key, allowed, n=1)
+    known = ", ".join(allowed)
+    return f"did you mean {close[0]!r}? allowed keys: {known}" if close else f"allowed keys: {known}"

@@ -1,0 +1,58 @@
+/* dynco_model.h - the contract between a generated <m>_model.c and the
+ * hand-written simulation drivers in runtime_c/.
+ *
+ * A generated model file fills one dy_model descriptor and exposes it through
+ * dynco_main_model(). Every function takes caller-owned arrays; none allocates.
+ */
+#ifndef DYNCO_MODEL_H
+#define DYNCO_MODEL_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct dy_model {
+    const char *name;
+    int n_states;
+    int n_params;    /* independent parameters first, then dependent ones   */
+    int n_free_params; /* the first n_free_params may be set with --param  */
+    int n_columns;   /* CSV columns after time: outputs, states, variables  */
+
+    const char *const *state_names;   /* [n_states], flattened dotted names */
+    const char *const *param_names;   /* [n_params]                          */
+    const double *param_defaults;     /* [n_params]; dependent ones unused   */
+    const char *const *column_names;  /* [n_columns]                         */
+
+    /* experiment defaults, overridable on the command line */
+    double stop_time;
+    double rtol;
+    double atol;
+    double output_interval;
+    int use_adams;                    /* 0: BDF + Newton + dense, 1: Adams   */
+
+    /* p[n_free_params..n_params) from p[0..n_free_params) */
+    void (*dependent_params)(double *p);
+    /* x0[n_states] at the start time 0 */
+    void (*start)(const double *p, double *x0);
+    /* xdot[n_states] = f(t, x, p) */
+    void (*rhs)(double t, const double *x, const double *p, double *xdot);
+    /* J = df/dx, dense, column-major n_states x n_states; J arrives zeroed and
+     * only the structurally nonzero entries are written */
+    void (*jac)(double t, const double *x, const double *p, double *J);
+    /* y[n_columns]: the CSV row after time */
+    void (*columns)(double t, const double *x, const double *p, double *y);
+
+    /* [n_states] or NULL (all 1): state i gets absolute tolerance
+     * atol * state_nominal[i], like Modelica's nominal attribute, so states
+     * in Pa and in m can share one --atol */
+    const double *state_nominal;
+} dy_model;
+
+/* Defined by the generated <m>_model.c. */
+const dy_model *dynco_main_model(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DYNCO_MODEL_H */
