@@ -18,6 +18,8 @@ class FlatParameter:
     unit: str | None
     doc: str
     loc: SourceLoc
+    is_input: bool = False
+    """An unconnected input, held at `value` in simulation (the u of a linearisation)."""
 
     @property
     def free(self) -> bool:
@@ -133,7 +135,8 @@ class _Flattener:
                                                      alias=True)
             return
         value = sympy.Integer(0) if inp.value is None else rename(inp.value)
-        self.flat.parameters[name] = FlatParameter(name, value, inp.unit, inp.doc, inp.loc)
+        self.flat.parameters[name] = FlatParameter(name, value, inp.unit, inp.doc, inp.loc,
+                                                   is_input=True)
 
     def add_component(self, prefix: str, comp_name: str, component: ir.Component,
                       connections: list[ir.Connection], rename) -> None:
