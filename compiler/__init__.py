@@ -1,7 +1,7 @@
-"""dynco.compiler: ModelIR -> symbolic -> C, build, CLI. `simulate` and `build` are the API."""
+"""dynco.compiler: ModelIR -> symbolic -> C, build, CLI. `simulate` and `build_model` are the API."""
 from importlib import import_module
 
-__all__ = ["simulate", "build", "SimulationResult", "SimulationFailed"]
+__all__ = ["simulate", "build_model", "SimulationResult", "SimulationFailed"]
 
 
 def __getattr__(name: str):

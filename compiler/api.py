@@ -50,7 +50,7 @@ class SimulationFailed(DyncoError):
         self.partial = partial
 
 
-def build(model, progress: Progress | None = None) -> Path:
+def build_model(model, progress: Progress | None = None) -> Path:
     """The simulation executable of `model` (a file path or a dsl.Model), cached."""
     say = progress or (lambda _msg: None)
     if isinstance(model, (str, os.PathLike)):
@@ -99,7 +99,7 @@ def simulate(model, stop_time: float | None = None, params: dict | None = None,
              output_interval: float | None = None, output: str | Path | None = None,
              progress: Progress | None = None) -> SimulationResult:
     """Build (or reuse) the executable, run it and read its CSV."""
-    executable = build(model, progress)
+    executable = build_model(model, progress)
     args = run_arguments(stop_time, params, rtol, atol, output_interval)
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(output) if output else Path(tmp) / "result.csv"

@@ -8,6 +8,7 @@ from pathlib import Path
 from dynco.dsl.source import DyncoError
 
 EXIT_USER_ERROR = 2
+EXIT_INTERNAL_ERROR = 70
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -21,6 +22,13 @@ def main(argv: list[str] | None = None) -> int:
         return getattr(exc, "exit_status", EXIT_USER_ERROR)
     except KeyboardInterrupt:
         return 130
+    except Exception as exc:  # a bug in dynco: say so in one line, keep the traceback for --debug
+        if args.debug:
+            raise
+        print(f"dynco: internal error: {type(exc).__name__}: {exc}\n"
+              "  hint: this is a bug in dynco; run again with --debug and report the traceback",
+              file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -76,9 +84,9 @@ def _unit(unit: str | None) -> str:
 
 
 def _build(args) -> int:
-    from dynco.compiler.api import build
+    from dynco.compiler.api import build_model
     from dynco.compiler.build import export
-    executable = build(args.model, _progress)
+    executable = build_model(args.model, _progress)
     out_dir = args.output_dir or Path("build") / executable.name
     exported = export(executable, out_dir)
     print(exported)

@@ -69,7 +69,6 @@ def generate(model: DerivedModel) -> GeneratedCode:
     context = dict(
         m=model, stem=stem, guard=f"{stem.upper()}_MODEL_H",
         n=len(model.states),
-        c_string=_c_string,
         dependent=[(slot, printer.doprint(e)) for slot, e in model.dependent],
         start=_block(printer, model.start), rhs=_block(printer, model.rhs),
         jac=_block(printer, model.jacobian), columns=_block(printer, model.columns),
@@ -83,9 +82,11 @@ def generate(model: DerivedModel) -> GeneratedCode:
 
 
 def _environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.PackageLoader("dynco.compiler", "templates"),
-                              undefined=jinja2.StrictUndefined, trim_blocks=True,
-                              lstrip_blocks=True, keep_trailing_newline=True)
+    env = jinja2.Environment(loader=jinja2.PackageLoader("dynco.compiler", "templates"),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True,
+                             lstrip_blocks=True, keep_trailing_newline=True)
+    env.filters["c_string"] = _c_string
+    return env
 
 
 def _block(printer: _Printer, block: CodeBlock) -> dict:

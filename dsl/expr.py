@@ -11,6 +11,7 @@ import bisect
 import io
 import keyword
 import math
+import operator
 import re
 import tokenize
 import warnings
@@ -355,9 +356,6 @@ _COMPARISONS: dict[type, Callable[[sympy.Expr, sympy.Expr], Boolean]] = {
     ast.Lt: sympy.Lt, ast.LtE: sympy.Le, ast.Gt: sympy.Gt, ast.GtE: sympy.Ge,
     ast.Eq: sympy.Eq, ast.NotEq: sympy.Ne,
 }
-_OP_KIND: dict[type, str] = {
-    ast.Add: "sum", ast.Sub: "sum", ast.Mult: "product", ast.Div: "product", ast.Pow: "power",
-}
 _NODE_ERRORS: dict[type, tuple[str, str]] = {
     ast.Tuple: ("tuples are not allowed", "commas only separate function arguments"),
     ast.Starred: ("starred arguments are not allowed", _HINT),
@@ -507,7 +505,7 @@ class _Builder:
             return self.logic(node, sympy.Not, self.condition(node.operand, depth + 1))
         operand = self.number(node.operand, depth + 1)
         if isinstance(node.op, ast.USub):
-            return self.build(node, lambda x: -x, operand)
+            return self.build(node, operator.neg, operand)
         if isinstance(node.op, ast.UAdd):
             return operand
         self.fail(node, "this unary operator is not allowed")
@@ -520,45 +518,34 @@ class _Builder:
             inner = inner.left
         links.reverse()
         value = self.number(inner, depth + 1)
-        for kind, group in groupby(links, key=lambda link: _OP_KIND.get(type(link.op))):
-            group = list(group)
-            if kind == "sum":
-                value = self.sum(value, group, depth)
-            elif kind == "product":
-                value = self.product(value, group, depth)
-            elif kind == "power":
-                for link in group:
-                    value = self.power(link, value, self.number(link.right, depth + 1))
-            else:
-                self.fail(group[0], "this operator is not allowed")
+        for is_sum, group in groupby(links, key=lambda link: isinstance(link.op, (ast.Add, ast.Sub))):
+            if is_sum:
+                value = self.sum(value, list(group), depth)
+                continue
+            for link in group:
+                value = self.binary(link, value, self.number(link.right, depth + 1))
         return value
 
     def sum(self, first: sympy.Expr, links: list[ast.BinOp], depth: int) -> sympy.Expr:
+        # One Add for the whole run: sympy re-flattens a sum on every binary +, which is
+        # quadratic in the number of terms, and Add's canonical form does not depend on grouping.
         terms = [first]
         for link in links:
             term = self.number(link.right, depth + 1)
-            terms.append(term if isinstance(link.op, ast.Add) else self.build(link.right, lambda x: -x, term))
+            terms.append(term if isinstance(link.op, ast.Add) else self.build(link.right, operator.neg, term))
         return self.build(links[-1], sympy.Add, *terms)
 
-    def product(self, first: sympy.Expr, links: list[ast.BinOp], depth: int) -> sympy.Expr:
-        # Numeric factors are multiplied one at a time, each result checked, so a long product
-        # of large numbers stops at the first overflow instead of building a huge integer.
-        coefficient: sympy.Expr = sympy.Integer(1)
-        factors: list[sympy.Expr] = []
-        operands = [(links[0].left, first)]
-        for link in links:
-            factor = self.number(link.right, depth + 1)
-            if isinstance(link.op, ast.Div):
-                if factor.is_Number and factor.is_zero:
-                    self.fail(link.right, "division by zero", None)
-                factor = self.build(link.right, lambda x: 1 / x, factor)
-            operands.append((link.right, factor))
-        for node, factor in operands:
-            if factor.is_Number:
-                coefficient = self.build(node, lambda a, b: a * b, coefficient, factor)
-            else:
-                factors.append(factor)
-        return self.build(links[-1], sympy.Mul, coefficient, *factors)
+    def binary(self, link: ast.BinOp, left: sympy.Expr, right: sympy.Expr) -> sympy.Expr:
+        """Multiply, divide or raise to a power; errors point at the right operand."""
+        if isinstance(link.op, ast.Mult):
+            return self.build(link.right, operator.mul, left, right)
+        if isinstance(link.op, ast.Div):
+            if right.is_Number and right.is_zero:
+                self.fail(link.right, "division by zero", None)
+            return self.build(link.right, operator.truediv, left, right)
+        if isinstance(link.op, ast.Pow):
+            return self.power(link, left, right)
+        self.fail(link, "this operator is not allowed")
 
     def power(self, node: ast.BinOp, base: sympy.Expr, exponent: sympy.Expr) -> sympy.Expr:
         if base.is_Rational and exponent.is_Rational and abs(base) != 1 and base != 0:

@@ -7,6 +7,7 @@
  * Builds against SUNDIALS 6.x and 7.x (double precision).
  */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,6 +40,9 @@
 /* Per call to CVode, i.e. per output interval: generous for real models,
  * finite so that a chattering model stops with a message. */
 #define MAX_STEPS_PER_OUTPUT 1000000L
+/* Steps below a few ulps of t cannot advance t; without a floor CVODE
+ * spins through MAX_STEPS_PER_OUTPUT of them before it gives up. */
+#define MIN_STEP_ULPS 8.0
 /* Beyond this many rows i * h no longer resolves the output times. */
 #define MAX_OUTPUT_INTERVALS 1e15
 
@@ -70,16 +74,30 @@ typedef struct {
 
 /* ---- command line ---------------------------------------------------- */
 
+/* the fewest digits that read back as v */
+static const char *shortest(char *buf, size_t size, double v)
+{
+    int digits;
+    for (digits = 1; digits < 17; ++digits) {
+        snprintf(buf, size, "%.*g", digits, v);
+        if (strtod(buf, NULL) == v)
+            return buf;
+    }
+    snprintf(buf, size, "%.17g", v);
+    return buf;
+}
+
 static void print_usage(FILE *out, const char *prog, const dy_model *m)
 {
+    char t[32], r[32], a[32], h[32], value[32];
     int i;
     fprintf(out,
             "usage: %s [options]\n"
             "Simulates model %s with CVODE and writes CSV.\n\n"
-            "  --stop-time T        end time (default %g)\n"
-            "  --rtol R             relative tolerance (default %g)\n"
-            "  --atol A             absolute tolerance (default %g)\n"
-            "  --output-interval H  time between rows (default %g)\n"
+            "  --stop-time T        end time (default %s)\n"
+            "  --rtol R             relative tolerance (default %s)\n"
+            "  --atol A             absolute tolerance (default %s)\n"
+            "  --output-interval H  time between rows (default %s)\n"
             "  --param NAME=VALUE   set a parameter (repeatable)\n"
             "  --output FILE        write CSV to FILE (default stdout)\n"
             "  --digits N           significant digits, 1..17 (default from rtol)\n"
@@ -87,10 +105,13 @@ static void print_usage(FILE *out, const char *prog, const dy_model *m)
             "  --stats              print solver counters to stderr\n"
             "  --help               this text\n\n"
             "parameters:\n",
-            prog, m->name, m->stop_time, m->rtol, m->atol, m->output_interval,
+            prog, m->name, shortest(t, sizeof t, m->stop_time),
+            shortest(r, sizeof r, m->rtol), shortest(a, sizeof a, m->atol),
+            shortest(h, sizeof h, m->output_interval),
             m->use_adams ? "--adams" : "--bdf");
     for (i = 0; i < m->n_free_params; ++i)
-        fprintf(out, "  %s = %.17g\n", m->param_names[i], m->param_defaults[i]);
+        fprintf(out, "  %s = %s\n", m->param_names[i],
+                shortest(value, sizeof value, m->param_defaults[i]));
     if (m->n_free_params == 0)
         fputs("  (none)\n", out);
 }
@@ -176,74 +197,107 @@ static int parse_param(const dy_model *m, const char *text, double *p)
     return parse_number("--param", eq + 1, &p[i]);
 }
 
-/* "--flag value" or "--flag=value": returns the value or NULL */
-static const char *flag_value(int argc, char **argv, int *i, const char *flag)
-{
-    size_t len = strlen(flag);
-    const char *arg = argv[*i];
-    if (strncmp(arg, flag, len) != 0)
-        return NULL;
-    if (arg[len] == '=')
-        return arg + len + 1;
-    if (arg[len] != '\0')
-        return NULL;
-    if (*i + 1 >= argc) {
-        fprintf(stderr, "dynco: %s needs a value\n", flag);
-        exit(EXIT_USAGE);
-    }
-    return argv[++*i];
-}
-
 static const char *program_name(const char *argv0)
 {
     const char *slash = argv0 ? strrchr(argv0, '/') : NULL;
     return slash ? slash + 1 : argv0 ? argv0 : "dynco";
 }
 
-/* Returns 0, or the exit status to leave with (-1: exit 0 after --help). */
+static int takes_value(const char *name)
+{
+    static const char *const valued[] = {"--stop-time", "--rtol",   "--atol",
+                                         "--output-interval", "--param",
+                                         "--output", "--digits"};
+    size_t i;
+    for (i = 0; i < sizeof valued / sizeof *valued; ++i)
+        if (strcmp(name, valued[i]) == 0)
+            return 1;
+    return 0;
+}
+
+static int set_stop_time(const char *v, options *o)
+{
+    if (parse_number("--stop-time", v, &o->stop_time) != 0)
+        return -1;
+    if (o->stop_time < 0.0) {
+        fprintf(stderr, "dynco: --stop-time must be >= 0, got '%s'\n", v);
+        return -1;
+    }
+    return 0;
+}
+
+static int set_rtol(const char *v, options *o)
+{
+    if (parse_positive("--rtol", v, &o->rtol) != 0)
+        return -1;
+    if (o->rtol >= 1.0) {
+        fprintf(stderr, "dynco: --rtol must be below 1, got '%s'\n", v);
+        return -1;
+    }
+    return 0;
+}
+
+/* Returns 0 when applied, -1 on a bad option (message printed). */
+static int apply_option(const char *name, const char *v, const dy_model *m,
+                        options *o, double *p)
+{
+    if (strcmp(name, "--stop-time") == 0)
+        return set_stop_time(v, o);
+    if (strcmp(name, "--rtol") == 0)
+        return set_rtol(v, o);
+    if (strcmp(name, "--atol") == 0)
+        return parse_positive(name, v, &o->atol);
+    if (strcmp(name, "--output-interval") == 0)
+        return parse_positive(name, v, &o->output_interval);
+    if (strcmp(name, "--param") == 0)
+        return parse_param(m, v, p);
+    if (strcmp(name, "--output") == 0) {
+        o->output = v;
+        return 0;
+    }
+    if (strcmp(name, "--digits") == 0)
+        return parse_digits(v, &o->digits);
+    if (strcmp(name, "--adams") == 0 || strcmp(name, "--bdf") == 0) {
+        o->use_adams = name[2] == 'a';
+        return 0;
+    }
+    if (strcmp(name, "--stats") == 0) {
+        o->stats = 1;
+        return 0;
+    }
+    fprintf(stderr, "dynco: unknown argument '%s' (see --help)\n", name);
+    return -1;
+}
+
+/* Returns 0, or the exit status to leave with (-1: exit 0 after --help).
+ * Options take their value as "--flag value" or "--flag=value". */
 static int parse_args(int argc, char **argv, const dy_model *m, options *o,
                       double *p)
 {
-    int i, bad = 0;
-    for (i = 1; i < argc && !bad; ++i) {
-        const char *arg = argv[i], *v;
-        if ((v = flag_value(argc, argv, &i, "--stop-time")) != NULL) {
-            bad = parse_number("--stop-time", v, &o->stop_time);
-            if (!bad && o->stop_time < 0.0) {
-                fprintf(stderr, "dynco: --stop-time must be >= 0, got '%s'\n", v);
-                bad = 1;
-            }
-        } else if ((v = flag_value(argc, argv, &i, "--rtol")) != NULL) {
-            bad = parse_positive("--rtol", v, &o->rtol);
-            if (!bad && o->rtol >= 1.0) {
-                fprintf(stderr, "dynco: --rtol must be below 1, got '%s'\n", v);
-                bad = 1;
-            }
-        } else if ((v = flag_value(argc, argv, &i, "--atol")) != NULL) {
-            bad = parse_positive("--atol", v, &o->atol);
-        } else if ((v = flag_value(argc, argv, &i, "--output-interval")) != NULL) {
-            bad = parse_positive("--output-interval", v, &o->output_interval);
-        } else if ((v = flag_value(argc, argv, &i, "--param")) != NULL) {
-            bad = parse_param(m, v, p);
-        } else if ((v = flag_value(argc, argv, &i, "--output")) != NULL) {
-            o->output = v;
-        } else if ((v = flag_value(argc, argv, &i, "--digits")) != NULL) {
-            bad = parse_digits(v, &o->digits);
-        } else if (strcmp(arg, "--adams") == 0) {
-            o->use_adams = 1;
-        } else if (strcmp(arg, "--bdf") == 0) {
-            o->use_adams = 0;
-        } else if (strcmp(arg, "--stats") == 0) {
-            o->stats = 1;
-        } else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+    char name[64];
+    int i;
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i], *eq = strchr(arg, '='), *value = NULL;
+        size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             print_usage(stdout, program_name(argv[0]), m);
             return -1;
-        } else {
-            fprintf(stderr, "dynco: unknown argument '%s' (see --help)\n", arg);
-            bad = 1;
         }
+        if (len >= sizeof name)
+            len = sizeof name - 1; /* too long to be an option: fails below */
+        memcpy(name, arg, len);
+        name[len] = '\0';
+        if (takes_value(name)) {
+            value = eq ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
+            if (value == NULL) {
+                fprintf(stderr, "dynco: %s needs a value\n", name);
+                return EXIT_USAGE;
+            }
+        }
+        if (apply_option(takes_value(name) ? name : arg, value, m, o, p) != 0)
+            return EXIT_USAGE;
     }
-    return bad ? EXIT_USAGE : 0;
+    return 0;
 }
 
 static int default_digits(double rtol)
@@ -309,7 +363,7 @@ static void keep_message(run_state *rs, const char *msg)
     size_t len;
     snprintf(rs->message, sizeof rs->message, "%s", msg ? msg : "");
     len = strlen(rs->message);
-    while (len > 0 && (rs->message[len - 1] == '\n' || rs->message[len - 1] == ' '))
+    while (len > 0 && strchr("\n .", rs->message[len - 1]) != NULL)
         rs->message[--len] = '\0';
 }
 
@@ -422,6 +476,7 @@ static int solver_create(solver *s, const dy_model *m, const options *o,
         CVodeSetUserData(s->cvode, rs) != CV_SUCCESS ||
         set_tolerances(s, m, o) != CV_SUCCESS ||
         CVodeSetMaxNumSteps(s->cvode, MAX_STEPS_PER_OUTPUT) != CV_SUCCESS ||
+        CVodeSetMaxHnilWarns(s->cvode, 1) != CV_SUCCESS ||
         CVodeSetStopTime(s->cvode, o->stop_time) != CV_SUCCESS)
         return -1;
     return o->use_adams ? attach_fixed_point(s) : attach_newton_dense(s, m);
@@ -471,7 +526,7 @@ static void report_fault(const run_state *rs)
 }
 
 static void report_failure(const solver *s, const run_state *rs, int flag,
-                           double t)
+                           double t, int use_adams)
 {
     char *flag_name = CVodeGetReturnFlagName(flag); /* malloc'ed by CVODE */
     int worst = worst_local_error(s, rs->m->n_states);
@@ -484,6 +539,8 @@ static void report_failure(const solver *s, const run_state *rs, int flag,
     if (worst >= 0)
         fprintf(stderr, "; largest local error in state '%s'",
                 rs->m->state_names[worst]);
+    if (use_adams && (flag == CV_TOO_MUCH_WORK || flag == CV_CONV_FAILURE))
+        fputs("; if the model is stiff, try --bdf", stderr);
     fputc('\n', stderr);
 }
 
@@ -553,13 +610,15 @@ static int integrate(const dy_model *m, const options *o, const double *p,
     }
     for (i = 1; i <= n; ++i) {
         double tout = i == n ? o->stop_time : (double)i * o->output_interval;
+        double tstart = (double)(i - 1) * o->output_interval;
         sunrealtype t = 0.0;
         int flag;
         rs.fault_row = -1;
+        CVodeSetMinStep(s.cvode, MIN_STEP_ULPS * DBL_EPSILON * tstart);
         flag = CVode(s.cvode, tout, s.x, &t, CV_NORMAL);
         if (flag < 0) {
             dy_csv_flush(csv);
-            report_failure(&s, &rs, flag, t);
+            report_failure(&s, &rs, flag, t, o->use_adams);
             status = EXIT_SIMULATION;
             break;
         }
