@@ -43,7 +43,8 @@ def check_units(flat: FlatModel) -> FlatModel:
         for item in table.values():
             if item.unit is not None:
                 dims[item.name], factor = parse_unit(item.unit, item.loc)
-                _to_si(item, factor)
+                if factor != 1.0:
+                    _to_si(item, factor, dims[item.name])
     checker = _Checker(dims)
     for eq in flat.equations:
         checker.equal(eq.lhs, eq.rhs, f"equation `{eq.text}`", eq.loc)
@@ -76,10 +77,9 @@ def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
     return dim, float(base.magnitude)
 
 
-def _to_si(item, factor: float) -> None:
-    """Scale a numeric value or start value given in a non-SI unit to SI."""
-    if factor == 1.0:
-        return
+def _to_si(item, factor: float, dim: Dim) -> None:
+    """Scale a numeric value or start value to SI; the flat model's unit becomes SI too."""
+    item.unit = describe(dim) if dim else "1"
     for attr in ("value", "start"):
         value = getattr(item, attr, None)
         if value is not None and not value.free_symbols:

@@ -83,7 +83,9 @@ _CONDITION_HINT = "use if_else(condition, a, b) to choose between two values"
 
 _NAME_PART = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 _DECIMAL = re.compile(r"(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
-_FORBIDDEN_CHAR = re.compile(r"[^\x20-\x7e\t\n]")
+# Quotes and backslashes are refused before tokenizing: strings and line continuations are
+# where Python tokenizers of different versions disagree on errors and their positions.
+_FORBIDDEN_CHAR = re.compile(r"[^\x20-\x7e\t\n]|['\"\\]")
 _ALLOWED_OPS = frozenset("+ - * / ** ^ ( ) , . < <= > >= == != =".split())
 _OP_ERRORS: dict[str, tuple[str, str]] = {
     "//": ("floor division '//' is not allowed", "write floor(a / b)"),
@@ -157,7 +159,8 @@ def evaluate_constant(value: object, loc: SourceLoc) -> float:
     """The value of a numeric model-file field: a number, or a string holding a constant expression."""
     hint = "numeric fields take a number or an expression of numbers, pi and the built-in functions"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        _fail(loc, f"expected a number, got {type(value).__name__}", hint)
+        kind = "nothing" if value is None else type(value).__name__
+        _fail(loc, f"expected a number, got {kind}", hint)
     if isinstance(value, str):
         expr = parse_expression(value, loc)
         if not isinstance(expr, sympy.Expr):
@@ -199,8 +202,7 @@ class _Source:
         source = cls(text.replace("\n", " "), starts, loc)
         bad = _FORBIDDEN_CHAR.search(text)
         if bad:
-            _fail(source.at(bad.start()), f"character U+{ord(bad.group()):04X} is not allowed",
-                  "expressions are plain ASCII; look for pasted Unicode symbols or spaces")
+            _fail(source.at(bad.start()), *_character_error(bad.group()))
         if not text.strip():
             _fail(loc, "the expression is empty")
         return source
@@ -213,6 +215,15 @@ class _Source:
         line = bisect.bisect_right(self.line_starts, index) - 1
         return SourceLoc(self.loc.file, self.loc.line + line,
                          self.loc.col + index - self.line_starts[line])
+
+
+def _character_error(char: str) -> tuple[str, str]:
+    if char in "'\"":
+        return "strings are not allowed", "write numbers and names without quotes"
+    if char == "\\":
+        return "'\\' is not allowed", "an expression may continue on the next line as it is"
+    return (f"character U+{ord(char):04X} is not allowed",
+            "expressions are plain ASCII; look for pasted Unicode symbols or spaces")
 
 
 def _lex(source: _Source) -> list[tokenize.TokenInfo]:
@@ -233,22 +244,14 @@ def _lex(source: _Source) -> list[tokenize.TokenInfo]:
     except (tokenize.TokenError, SyntaxError) as exc:
         if opened:
             _fail(source.at(opened[-1].start[1]), "this '(' is never closed")
-        _tokenizer_failure(source, exc)
+        # Tokenizers disagree on error columns (0- or 1-based): point at what follows the
+        # last good token instead.
+        after = tokens[-1].end[1] if tokens else 0
+        after += len(source.flat[after:]) - len(source.flat[after:].lstrip())
+        _fail(source.at(after), f"syntax error: {exc.args[0]}")
     if opened:
         _fail(source.at(opened[-1].start[1]), "this '(' is never closed")
     return tokens
-
-
-def _tokenizer_failure(source: _Source, exc: Exception) -> NoReturn:
-    """Report what the tokenizer refused: in practice an unterminated (triple-quoted) string."""
-    if isinstance(exc, SyntaxError):
-        message, column = exc.msg, (exc.offset or 1) - 1
-    else:
-        message, position = exc.args[0], exc.args[1]
-        column = position[1]
-    if "string" in str(message):
-        _fail(source.at(column), "strings are not allowed", "write numbers and names without quotes")
-    _fail(source.at(column), f"syntax error: {message}")
 
 
 def _check_token(source: _Source, tok: tokenize.TokenInfo,
@@ -268,8 +271,6 @@ def _check_token(source: _Source, tok: tokenize.TokenInfo,
     elif tok.type == tokenize.COMMENT:
         _fail(where, "comments ('#') are not allowed inside an expression",
               "in YAML, put the comment outside the quoted expression")
-    elif "STRING" in tokenize.tok_name.get(tok.type, "") or text[:1] in ("'", '"'):
-        _fail(where, "strings are not allowed", "write numbers and names without quotes")
     else:
         _fail(where, f"unexpected character {text[:1]!r}")
 
@@ -314,7 +315,7 @@ def _check_operator_token(where: SourceLoc, text: str, depth: int) -> None:
 def _parse_tokens(source: _Source, tokens: list[tokenize.TokenInfo], numeric: bool) -> sympy.Basic:
     code, origin = _python_code(source, tokens)
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings():  # under -W error a parser warning must not escape
             warnings.simplefilter("ignore")
             tree = ast.parse(code, mode="eval")
     except SyntaxError as exc:
@@ -351,7 +352,7 @@ def _python_code(source: _Source, tokens: list[tokenize.TokenInfo]) -> tuple[str
     return "".join(pieces), origin
 
 
-_NON_REAL = frozenset({sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I})
+_INVALID_VALUES = frozenset({sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I})
 _COMPARISONS: dict[type, Callable[[sympy.Expr, sympy.Expr], Boolean]] = {
     ast.Lt: sympy.Lt, ast.LtE: sympy.Le, ast.Gt: sympy.Gt, ast.GtE: sympy.Ge,
     ast.Eq: sympy.Eq, ast.NotEq: sympy.Ne,
@@ -384,7 +385,7 @@ def _finite_real(expr: sympy.Expr) -> bool:
     appear as term coefficients. Checking every node keeps every constant sub-expression in
     double range, which is what keeps sympy's numeric evaluation of the next node cheap.
     """
-    if expr in _NON_REAL or any(arg in _NON_REAL for arg in expr.args):
+    if expr in _INVALID_VALUES or any(arg in _INVALID_VALUES for arg in expr.args):
         return False
     terms = expr.args if expr.is_Add else (expr,)
     if not all(_fits(term.as_coeff_Mul()[0]) for term in terms):
@@ -403,14 +404,14 @@ class _Builder:
         self.code = code
         self.origin = origin
 
-    def fail(self, node: ast.AST, message: str, hint: str | None = _HINT) -> NoReturn:
-        column = min(getattr(node, "col_offset", 0), len(self.origin) - 1)
+    def fail(self, node: ast.expr | ast.keyword, message: str, hint: str | None = _HINT) -> NoReturn:
+        column = min(node.col_offset, len(self.origin) - 1)
         _fail(self.source.at(self.origin[column]), message, hint)
 
     def text(self, node: ast.expr) -> str:
         return self.code[node.col_offset:node.end_col_offset]
 
-    def value(self, node: ast.AST, depth: int) -> sympy.Basic:
+    def value(self, node: ast.expr, depth: int) -> sympy.Basic:
         if depth > MAX_DEPTH:
             self.fail(node, f"the expression is nested more than {MAX_DEPTH} deep",
                       "split it with intermediate variables")
@@ -421,20 +422,20 @@ class _Builder:
             self.fail(node, message, hint)
         return handler(self, node, depth)
 
-    def number(self, node: ast.AST, depth: int) -> sympy.Expr:
+    def number(self, node: ast.expr, depth: int) -> sympy.Expr:
         result = self.value(node, depth)
         if not isinstance(result, sympy.Expr):
             self.fail(node, "a condition cannot be used as a number", _CONDITION_HINT)
         return result
 
-    def condition(self, node: ast.AST, depth: int) -> Boolean:
+    def condition(self, node: ast.expr, depth: int) -> Boolean:
         result = self.value(node, depth)
         if not _is_condition(result):
             self.fail(node, "expected a condition (a comparison, and, or, not), got a number",
                       "compare the value, e.g. x > 0")
         return result
 
-    def build(self, node: ast.AST, function: Callable[..., sympy.Expr], *args: object) -> sympy.Expr:
+    def build(self, node: ast.expr, function: Callable[..., sympy.Expr], *args: object) -> sympy.Expr:
         """Apply a sympy constructor and check what sympy's automatic evaluation made of it."""
         try:
             result = function(*args)
@@ -447,7 +448,7 @@ class _Builder:
                       "negative number, or a result beyond 1.8e308")
         return result
 
-    def logic(self, node: ast.AST, function: Callable[..., Boolean], *args: object) -> Boolean:
+    def logic(self, node: ast.expr, function: Callable[..., Boolean], *args: object) -> Boolean:
         try:
             return function(*args)
         except Exception as exc:  # as in build()
@@ -532,7 +533,9 @@ class _Builder:
         terms = [first]
         for link in links:
             term = self.number(link.right, depth + 1)
-            terms.append(term if isinstance(link.op, ast.Add) else self.build(link.right, operator.neg, term))
+            if isinstance(link.op, ast.Sub):
+                term = self.build(link.right, operator.neg, term)
+            terms.append(term)
         return self.build(links[-1], sympy.Add, *terms)
 
     def binary(self, link: ast.BinOp, left: sympy.Expr, right: sympy.Expr) -> sympy.Expr:
@@ -583,10 +586,7 @@ class _Builder:
         if name == "der":
             return self.derivative(node)
         if name == "if_else":
-            self.check_arity(node, name, 3, 3)
-            condition = self.condition(node.args[0], depth + 1)
-            a, b = (self.number(arg, depth + 1) for arg in node.args[1:])
-            return self.build(node, lambda: sympy.Piecewise((a, condition), (b, True)))
+            return self.choice(node, depth)
         function = _FUNCTIONS.get(name)
         if function is None:
             self.fail(node.func, f"unknown function '{name}'")
@@ -606,6 +606,13 @@ class _Builder:
         hint = "use intermediate variables for longer lists" if count > most else _HINT
         self.fail(node, f"{name}() takes {expected}, got {count}", hint)
 
+    def choice(self, node: ast.Call, depth: int) -> sympy.Expr:
+        """if_else(condition, a, b): a where the condition holds, b elsewhere."""
+        self.check_arity(node, "if_else", 3, 3)
+        condition = self.condition(node.args[0], depth + 1)
+        a, b = (self.number(arg, depth + 1) for arg in node.args[1:])
+        return self.build(node, lambda: sympy.Piecewise((a, condition), (b, True)))
+
     def derivative(self, node: ast.Call) -> sympy.Expr:
         self.check_arity(node, "der", 1, 1)
         arg = node.args[0]
@@ -621,7 +628,7 @@ class _Builder:
         return der(symbol(name))
 
 
-_HANDLERS: dict[type, Callable[[_Builder, ast.AST, int], sympy.Basic]] = {
+_HANDLERS: dict[type, Callable[[_Builder, ast.expr, int], sympy.Basic]] = {
     ast.Constant: _Builder.constant,
     ast.Name: _Builder.name,
     ast.Attribute: _Builder.attribute,

@@ -163,7 +163,7 @@ static int simulate(SUNContext ctx, FILE *out)
     fputs("time,y,yd,e\n", out);
     write_row(out, 0.0, x);
     for (i = 1; i <= n_out; ++i) {
-        sunrealtype tout = i == n_out ? STOP_TIME : i * OUTPUT_STEP, t;
+        sunrealtype tout = i == n_out ? STOP_TIME : (double)i * OUTPUT_STEP, t;
         if (check(CVode(cvode, tout, x, &t, CV_NORMAL), "CVode"))
             goto done;
         write_row(out, t, x);

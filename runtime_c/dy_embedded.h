@@ -1,0 +1,174 @@
+/* dy_embedded.h - fixed-step integration helpers for dynco's embedded target.
+ *
+ * Header-only: a generated <m>.c defines DY_REAL (float or double) and the math
+ * functions DY_FABS, then includes this file, so the helpers are compiled in the
+ * model's own precision. Every function works on caller-owned arrays of fixed
+ * size: no heap, no stdio, no recursion. Unused helpers cost nothing (static inline).
+ */
+#ifndef DY_EMBEDDED_H
+#define DY_EMBEDDED_H
+
+#ifndef DY_REAL
+#error "define DY_REAL (float or double) and DY_FABS before including dy_embedded.h"
+#endif
+
+typedef DY_REAL dy_real;
+
+/* xdot = f(t, x); `context` carries the model's parameters and inputs. */
+typedef void (*dy_rhs_fn)(const void *context, dy_real t, const dy_real *x, dy_real *xdot);
+/* J = df/dx, dense column-major n x n; J arrives zeroed. */
+typedef void (*dy_jac_fn)(const void *context, dy_real t, const dy_real *x, dy_real *J);
+
+static inline void dy_axpy(int n, dy_real a, const dy_real *x, const dy_real *y, dy_real *out)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        out[i] = y[i] + a * x[i];
+}
+
+static inline void dy_zero(int n, dy_real *v)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        v[i] = 0;
+}
+
+/* LU factorisation with partial pivoting of the column-major n x n matrix A, in
+ * place. A zero pivot is left as is: the solve then yields inf/nan, which the
+ * caller sees in the state rather than in a hidden status flag. */
+static inline void dy_lu_factor(int n, dy_real *A, int *pivot)
+{
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        int p = k;
+        for (i = k + 1; i < n; ++i)
+            if (DY_FABS(A[i + n * k]) > DY_FABS(A[p + n * k]))
+                p = i;
+        pivot[k] = p;
+        if (p != k)
+            for (j = 0; j < n; ++j) {
+                dy_real tmp = A[k + n * j];
+                A[k + n * j] = A[p + n * j];
+                A[p + n * j] = tmp;
+            }
+        for (i = k + 1; i < n; ++i) {
+            A[i + n * k] /= A[k + n * k];
+            for (j = k + 1; j < n; ++j)
+                A[i + n * j] -= A[i + n * k] * A[k + n * j];
+        }
+    }
+}
+
+/* Solve LU x = b in place (b becomes x) with the factors of dy_lu_factor. */
+static inline void dy_lu_solve(int n, const dy_real *LU, const int *pivot, dy_real *b)
+{
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        dy_real tmp = b[pivot[i]];
+        b[pivot[i]] = b[i];
+        b[i] = tmp;
+        for (j = 0; j < i; ++j)
+            b[i] -= LU[i + n * j] * b[j];
+    }
+    for (i = n - 1; i >= 0; --i) {
+        for (j = i + 1; j < n; ++j)
+            b[i] -= LU[i + n * j] * b[j];
+        b[i] /= LU[i + n * i];
+    }
+}
+
+/* work: n reals */
+static inline void dy_step_euler(int n, dy_rhs_fn f, const void *context, dy_real t, dy_real h,
+                                 dy_real *x, dy_real *work)
+{
+    f(context, t, x, work);
+    dy_axpy(n, h, work, x, x);
+}
+
+/* Classical fourth-order Runge-Kutta. work: 5 n reals */
+static inline void dy_step_rk4(int n, dy_rhs_fn f, const void *context, dy_real t, dy_real h,
+                               dy_real *x, dy_real *work)
+{
+    dy_real *k1 = work, *k2 = work + n, *k3 = work + 2 * n, *k4 = work + 3 * n;
+    dy_real *stage = work + 4 * n;
+    const dy_real half = h / 2;
+    int i;
+    f(context, t, x, k1);
+    dy_axpy(n, half, k1, x, stage);
+    f(context, t + half, stage, k2);
+    dy_axpy(n, half, k2, x, stage);
+    f(context, t + half, stage, k3);
+    dy_axpy(n, h, k3, x, stage);
+    f(context, t + h, stage, k4);
+    for (i = 0; i < n; ++i)
+        x[i] += h / 6 * (k1[i] + 2 * (k2[i] + k3[i]) + k4[i]);
+}
+
+/* I - h J for the rows and columns listed in `index` (m of them): the m x m
+ * iteration matrix of the implicit block, column-major, from the full n x n J. */
+static inline void dy_iteration_matrix(int n, int m, const int *index, dy_real h,
+                                       const dy_real *J, dy_real *W)
+{
+    int i, j;
+    for (j = 0; j < m; ++j)
+        for (i = 0; i < m; ++i)
+            W[i + m * j] = (i == j ? 1 : 0) - h * J[index[i] + n * index[j]];
+}
+
+/* Implicit Euler, x1 = x + h f(t + h, x1), by exactly `iterations` Newton steps
+ * from the explicit Euler predictor, so that the worst-case step time is fixed.
+ * index: 0..n-1; work: n*n + 2 n reals; pivot: n ints. */
+static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
+                                          const void *context, dy_real t, dy_real h,
+                                          int iterations, const int *index, dy_real *x,
+                                          dy_real *work, int *pivot)
+{
+    dy_real *W = work, *x1 = work + n * n, *correction = x1 + n;
+    int i, iteration;
+    f(context, t, x, correction);
+    dy_axpy(n, h, correction, x, x1);
+    for (iteration = 0; iteration < iterations; ++iteration) {
+        dy_zero(n * n, W);
+        jac(context, t + h, x1, W);
+        dy_iteration_matrix(n, n, index, h, W, W); /* in place: entry by entry */
+        f(context, t + h, x1, correction);
+        for (i = 0; i < n; ++i)
+            correction[i] = x[i] + h * correction[i] - x1[i];
+        dy_lu_factor(n, W, pivot);
+        dy_lu_solve(n, W, pivot, correction);
+        for (i = 0; i < n; ++i)
+            x1[i] += correction[i];
+    }
+    for (i = 0; i < n; ++i)
+        x[i] = x1[i];
+}
+
+/* Linearly implicit (Rosenbrock-Euler) step on the m states listed in `implicit`,
+ * explicit Euler on the others: one Jacobian, one m x m factorisation and one
+ * solve per step, (I - h J_II) dx_I = h f_I(t, x), the cross terms J_IE dropped.
+ * With position and velocity of a stiff subsystem both implicit this is Rill's
+ * partial implicit Euler. work: n*n + m*m + n + m reals; pivot: m ints. */
+static inline void dy_step_linearly_implicit_euler(int n, int m, const int *implicit,
+                                                   dy_rhs_fn f, dy_jac_fn jac,
+                                                   const void *context, dy_real t, dy_real h,
+                                                   dy_real *x, dy_real *work, int *pivot)
+{
+    dy_real *J = work, *W = work + n * n, *delta = W + m * m, *block = delta + n;
+    int i;
+    f(context, t, x, delta);
+    dy_zero(n * n, J);
+    jac(context, t, x, J);
+    dy_iteration_matrix(n, m, implicit, h, J, W);
+    for (i = 0; i < m; ++i)
+        block[i] = h * delta[implicit[i]];
+    dy_lu_factor(m, W, pivot);
+    dy_lu_solve(m, W, pivot, block);
+    for (i = 0; i < n; ++i)
+        delta[i] *= h;
+    for (i = 0; i < m; ++i)
+        delta[implicit[i]] = block[i];
+    for (i = 0; i < n; ++i)
+        x[i] += delta[i];
+}
+
+#endif /* DY_EMBEDDED_H */

@@ -1,0 +1,75 @@
+"""Units: dimension checks with both dimensions named, and values converted to SI."""
+from __future__ import annotations
+
+import pytest
+
+from dynco.compiler import simulate
+from dynco.compiler.cli import main
+
+SPRING = """
+model: Spring
+parameters:
+  m: {value: 2, unit: kg}
+  k: {value: 8, unit: N/m}
+  x0: {value: 100, unit: mm}
+states:
+  x: {start: x0, unit: m}
+  v: {start: 0, unit: m/s}
+equations:
+  - der(x) = v
+  - m*der(v) = -k*x
+experiment: {stop_time: 0.7853981633974483, output_interval: 0.7853981633974483, rtol: 1e-10, atol: 1e-12}
+"""
+
+
+def test_values_in_other_units_are_converted_to_si(write_model):
+    # omega = 2 rad/s: at t = pi/4 the mass passes through zero with speed omega * x0
+    res = simulate(write_model(SPRING))
+    assert res.x[0] == pytest.approx(0.1)
+    assert res.x[-1] == pytest.approx(0.0, abs=1e-9)
+    assert res.v[-1] == pytest.approx(-0.2, rel=1e-8)
+
+
+def test_derivative_gets_unit_over_time(write_model, capsys):
+    path = write_model(SPRING.replace("der(x) = v", "der(x) = x"))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert ":10:" in err and "`der(x)` is m/s but `x` is m" in err
+
+
+def test_function_arguments_must_be_dimensionless(write_model, capsys):
+    path = write_model(SPRING.replace("-k*x", "-k*x*exp(x)"))
+    assert main(["check", str(path)]) == 2
+    assert "unit mismatch" in capsys.readouterr().err
+
+
+def test_unknown_unit_is_located(write_model, capsys):
+    path = write_model(SPRING.replace("unit: N/m", "unit: Nm/furlongg"))
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert ":4:" in err and "unknown unit 'Nm/furlongg'" in err
+
+
+def test_offset_units_are_refused(write_model, capsys):
+    path = write_model(SPRING.replace("unit: kg", "unit: degC"))
+    assert main(["check", str(path)]) == 2
+    assert "offset" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("expr", ["0.5*pi*time", "if_else(time <= 1, x, 0.1)", "x + 0"])
+def test_literals_adapt_where_documented(write_model, capsys, expr):
+    text = SPRING.replace("states:", f"variables:\n  probe: {{expr: \"{expr}\"}}\nstates:")
+    assert main(["check", str(write_model(text))]) == 0, capsys.readouterr().err
+
+
+def test_integer_factor_is_dimensionless(write_model, capsys):
+    path = write_model(SPRING.replace("m*der(v) = -k*x", "m*der(v) = -k*x - 2*v"))
+    assert main(["check", str(path)]) == 2
+    assert "unit mismatch" in capsys.readouterr().err
+
+
+def test_check_summary(write_model, capsys):
+    assert main(["check", str(write_model(SPRING))]) == 0
+    out = capsys.readouterr().out
+    assert "model Spring: 2 states, 2 equations" in out
+    assert "units consistent" in out and "x0=0.1 [m]" in out
