@@ -45,9 +45,14 @@ class SimulationResult:
 class SimulationFailed(DyncoError):
     """The solver stopped; `partial` holds the rows computed before it did."""
 
+    exit_status = 3
+
     def __init__(self, message: str, partial: SimulationResult | None):
         super().__init__(message, SourceLoc("simulation"))
         self.partial = partial
+
+    def render(self) -> str:
+        return self.message
 
 
 def build_model(model, progress: Progress | None = None) -> Path:
@@ -94,25 +99,37 @@ def run_arguments(stop_time: float | None = None, params: dict | None = None,
     return args
 
 
+def simulate_to_file(model, output: str | Path, stop_time: float | None = None,
+                     params: dict | None = None, rtol: float | None = None,
+                     atol: float | None = None, output_interval: float | None = None,
+                     progress: Progress | None = None) -> None:
+    """Build (or reuse) the executable and run it, writing the CSV to `output`."""
+    executable = build_model(model, progress)
+    args = run_arguments(stop_time, params, rtol, atol, output_interval)
+    done = subprocess.run([str(executable), *args, "--output", str(output)],
+                          capture_output=True, text=True)
+    if done.returncode == 2:
+        raise DyncoError(done.stderr.strip().removeprefix("dynco: "), SourceLoc("simulate"))
+    if done.returncode != 0:
+        raise SimulationFailed(done.stderr.strip(), None)
+    if done.stderr:
+        sys.stderr.write(done.stderr)
+
+
 def simulate(model, stop_time: float | None = None, params: dict | None = None,
              rtol: float | None = None, atol: float | None = None,
              output_interval: float | None = None, output: str | Path | None = None,
              progress: Progress | None = None) -> SimulationResult:
-    """Build (or reuse) the executable, run it and read its CSV."""
-    executable = build_model(model, progress)
-    args = run_arguments(stop_time, params, rtol, atol, output_interval)
+    """Simulate and read the result; on a solver failure the exception holds the rows so far."""
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(output) if output else Path(tmp) / "result.csv"
-        done = subprocess.run([str(executable), *args, "--output", str(csv)],
-                              capture_output=True, text=True)
-        result = read_csv(csv) if csv.is_file() and csv.stat().st_size else None
-    if done.returncode == 2:
-        raise DyncoError(done.stderr.strip().removeprefix("dynco: "), SourceLoc("simulate"))
-    if done.returncode != 0:
-        raise SimulationFailed(done.stderr.strip(), result)
-    if done.stderr:
-        sys.stderr.write(done.stderr)
-    return result
+        try:
+            simulate_to_file(model, csv, stop_time, params, rtol, atol, output_interval,
+                             progress)
+        except SimulationFailed as exc:
+            exc.partial = read_csv(csv) if csv.is_file() and csv.stat().st_size else None
+            raise
+        return read_csv(csv)
 
 
 def read_csv(path: str | Path) -> SimulationResult:

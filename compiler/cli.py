@@ -94,16 +94,19 @@ def _build(args) -> int:
 
 
 def _simulate(args) -> int:
-    from dynco.compiler.api import simulate
+    from dynco.compiler.api import simulate_to_file
     params = dict(_param(text) for text in args.param)
     output = args.output or Path(Path(args.model).stem + ".csv")
-    result = simulate(args.model, stop_time=args.stop_time, params=params, rtol=args.rtol,
-                      atol=args.atol, output_interval=args.output_interval, output=output,
-                      progress=_progress)
-    _progress(f"wrote {output} ({len(result.time)} rows, {len(result.names)} columns)")
+    output.parent.mkdir(parents=True, exist_ok=True)
+    simulate_to_file(args.model, output, stop_time=args.stop_time, params=params,
+                     rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
+                     progress=_progress)
+    _progress(f"wrote {output}")
     if args.plot:
+        from dynco.compiler.api import read_csv
         from dynco.compiler.plot import plot
-        plot(result, args.plot, title=Path(args.model).stem)
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        plot(read_csv(output), args.plot, title=Path(args.model).stem)
         _progress(f"wrote {args.plot}")
     return 0
 

@@ -39,22 +39,25 @@ class _Printer(C99CodePrinter):
     def _print_Symbol(self, expr):
         return self._names.get(expr, expr.name)
 
+    def _number(self, value: float) -> str:
+        return repr(value)
+
     def _print_Float(self, expr):
-        return repr(float(expr))
+        return self._number(float(expr))
 
     def _print_Pi(self, expr):
-        return repr(float(sympy.pi))
+        return self._number(float(sympy.pi))
 
     def _print_Exp1(self, expr):
-        return repr(float(sympy.E))
+        return self._number(float(sympy.E))
 
     def _print_Pow(self, expr):
         base, exp = expr.args
         if exp.is_Integer and 2 <= abs(int(exp)) <= 4:
             product = "*".join([self.parenthesize(base, 100)] * abs(int(exp)))
-            return product if exp > 0 else f"1.0/({product})"
+            return product if exp > 0 else f"{self._number(1.0)}/({product})"
         if exp == -1:
-            return f"1.0/{self.parenthesize(base, 100)}"
+            return f"{self._number(1.0)}/{self.parenthesize(base, 100)}"
         return super()._print_Pow(expr)
 
 
