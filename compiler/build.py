@@ -84,20 +84,38 @@ def build_executable(stem: str, files: dict[str, str], runtime: tuple[str, ...])
     rt = runtime_dir()
     runtime_files = {name: (rt / name).read_text() for name in runtime + RUNTIME_HEADERS}
     command_tail = [*C_FLAGS, f"-I{sundials.include}", *sundials.link_args()]
-    key = _digest({**files, **runtime_files, "#cc": compiler(), "#flags": " ".join(command_tail)})
+    sources = [n for n in list(files) + list(runtime) if n.endswith(".c")]
+    return _cached_compile(stem, {**files, **runtime_files}, command_tail, lambda work: [
+        compiler(), *C_FLAGS, f"-I{work}", f"-I{sundials.include}", "-o", str(work / stem),
+        *[str(work / s) for s in sources], *sundials.link_args()])
+
+
+def build_embedded_host(stem: str, files: dict[str, str], runtime_headers: tuple[str, ...]
+                        ) -> Path:
+    """The cached host test harness `<stem>_host` of an embedded target."""
+    rt = runtime_dir()
+    headers = {name: (rt / name).read_text() for name in runtime_headers}
+    sources = [n for n in files if n.endswith(".c")]
+    name = f"{stem}_host"
+    return _cached_compile(name, {**files, **headers}, C_FLAGS, lambda work: [
+        compiler(), *C_FLAGS, f"-I{work}", "-o", str(work / name),
+        *[str(work / s) for s in sources], "-lm"])
+
+
+def _cached_compile(name: str, files: dict[str, str], flags, command) -> Path:
+    """Write `files` into a fresh folder, run `command(folder)` to build `name` there, and
+    keep the folder in the cache under the digest of the files and flags."""
+    key = _digest({**files, "#cc": compiler(), "#flags": " ".join(flags)})
     target = cache_root() / "builds" / key
-    executable = target / stem
+    executable = target / name
     if executable.is_file():
         return executable
     target.parent.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=f".{key}-", dir=target.parent))
     try:
-        for name, text in {**files, **runtime_files}.items():
-            (work / name).write_text(text)
-        sources = [n for n in list(files) + list(runtime) if n.endswith(".c")]
-        _run_compiler([compiler(), *C_FLAGS, f"-I{work}", f"-I{sundials.include}", "-o",
-                       str(work / stem), *[str(work / s) for s in sources],
-                       *sundials.link_args()], stem)
+        for file_name, text in files.items():
+            (work / file_name).write_text(text)
+        _run_compiler(command(work), name)
         try:
             os.replace(work, target)
         except OSError:  # another process finished the same build first

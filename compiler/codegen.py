@@ -76,6 +76,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         start=_block(printer, model.start), rhs=_block(printer, model.rhs),
         jac=_block(printer, model.jacobian), columns=_block(printer, model.columns),
         defaults=[_default(p.value) for p in model.parameters],
+        nominals=([repr(float(s.nominal)) for s in model.states]
+                  if any(s.nominal != 1.0 for s in model.states) else []),
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
     )

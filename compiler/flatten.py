@@ -33,6 +33,7 @@ class FlatState:
     unit: str | None
     doc: str
     loc: SourceLoc
+    nominal: float = 1.0
 
 
 @dataclass
@@ -114,7 +115,7 @@ class _Flattener:
         for name, st in model.states.items():
             start = start_values.get(name, rename(st.start))
             self.flat.states[prefix + name] = FlatState(prefix + name, start, st.unit, st.doc,
-                                                        st.loc)
+                                                        st.loc, st.nominal)
         for name, var in model.variables.items():
             expr = None if var.expr is None else rename(var.expr)
             self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,

@@ -80,6 +80,8 @@ def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
 def _to_si(item, factor: float, dim: Dim) -> None:
     """Scale a numeric value or start value to SI; the flat model's unit becomes SI too."""
     item.unit = describe(dim) if dim else "1"
+    if hasattr(item, "nominal"):
+        item.nominal *= factor
     for attr in ("value", "start"):
         value = getattr(item, attr, None)
         if value is not None and not value.free_symbols:

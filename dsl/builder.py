@@ -62,9 +62,10 @@ class Model:
         return symbol(name)
 
     def state(self, name: str, start: Value = 0, unit: str | None = None,
-              doc: str = "") -> sympy.Symbol:
+              doc: str = "", nominal: float = 1.0) -> sympy.Symbol:
         loc = _caller()
-        self._ir.states[name] = ir.State(name, _expr(start, loc), unit, doc, loc)
+        self._ir.states[name] = ir.State(name, _expr(start, loc), unit, doc, loc,
+                                         evaluate_constant(nominal, loc))
         return symbol(name)
 
     def variable(self, name: str, expr: Value | None = None, unit: str | None = None,

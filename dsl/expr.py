@@ -156,7 +156,7 @@ def parse_equation(text: str, loc: SourceLoc) -> tuple[sympy.Expr, sympy.Expr]:
 
 
 def evaluate_constant(value: object, loc: SourceLoc) -> float:
-    """The value of a numeric model-file field: a number, or a string holding a constant expression."""
+    """The value of a numeric model-file field: a number or a constant expression string."""
     hint = "numeric fields take a number or an expression of numbers, pi and the built-in functions"
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         kind = "nothing" if value is None else type(value).__name__
@@ -272,7 +272,7 @@ def _check_token(source: _Source, tok: tokenize.TokenInfo,
         _fail(where, "comments ('#') are not allowed inside an expression",
               "in YAML, put the comment outside the quoted expression")
     else:
-        _fail(where, f"unexpected character {text[:1]!r}")
+        _fail(where, f"'{text[:1]}' is not allowed")
 
 
 def _check_name_token(where: SourceLoc, text: str) -> None:
@@ -404,7 +404,8 @@ class _Builder:
         self.code = code
         self.origin = origin
 
-    def fail(self, node: ast.expr | ast.keyword, message: str, hint: str | None = _HINT) -> NoReturn:
+    def fail(self, node: ast.expr | ast.keyword, message: str,
+             hint: str | None = _HINT) -> NoReturn:
         column = min(node.col_offset, len(self.origin) - 1)
         _fail(self.source.at(self.origin[column]), message, hint)
 
@@ -435,12 +436,13 @@ class _Builder:
                       "compare the value, e.g. x > 0")
         return result
 
-    def build(self, node: ast.expr, function: Callable[..., sympy.Expr], *args: object) -> sympy.Expr:
+    def build(self, node: ast.expr, function: Callable[..., sympy.Expr],
+              *args: object) -> sympy.Expr:
         """Apply a sympy constructor and check what sympy's automatic evaluation made of it."""
         try:
             result = function(*args)
             ok = _finite_real(result)
-        except Exception as exc:  # sympy is third-party code fed user input: report any failure here
+        except Exception as exc:  # sympy is third-party code fed user input: report any failure
             self.fail(node, f"sympy cannot evaluate this: {type(exc).__name__}: {exc}")
         if not ok:
             self.fail(node, "this is infinite, undefined, complex or out of range for a double",
@@ -519,7 +521,8 @@ class _Builder:
             inner = inner.left
         links.reverse()
         value = self.number(inner, depth + 1)
-        for is_sum, group in groupby(links, key=lambda link: isinstance(link.op, (ast.Add, ast.Sub))):
+        runs = groupby(links, key=lambda link: isinstance(link.op, (ast.Add, ast.Sub)))
+        for is_sum, group in runs:
             if is_sum:
                 value = self.sum(value, list(group), depth)
                 continue
@@ -618,7 +621,7 @@ class _Builder:
         arg = node.args[0]
         if isinstance(arg, ast.Call) and isinstance(arg.func, ast.Name) and arg.func.id == "der":
             self.fail(arg, "der() cannot be nested",
-                      "introduce a variable for the first derivative, e.g. der(x) = v; der(v) = ...")
+                      "introduce a variable for the first derivative: der(x) = v, der(v) = ...")
         if not isinstance(arg, (ast.Name, ast.Attribute)):
             self.fail(arg, "der() takes a variable name",
                       "differentiate variables one by one, e.g. der(x) + der(y)")

@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import sympy
 
+from dynco.dsl.multibody_ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
 
@@ -35,6 +36,8 @@ class State:
     unit: str | None
     doc: str
     loc: SourceLoc
+    nominal: float = 1.0
+    """Typical magnitude: the solver's absolute tolerance for the state is atol * nominal."""
 
 
 @dataclass
@@ -115,6 +118,7 @@ class ModelIR:
     experiment: Experiment = field(default_factory=Experiment)
     sources: tuple[str, ...] = ()
     """Every file the model was read from, itself first (for build caching)."""
+    multibody: MultibodyIR | None = None
 
     def signal_names(self) -> dict[str, SourceLoc]:
         """Every name this model declares, with where it was declared."""
@@ -122,4 +126,6 @@ class ModelIR:
         for table in (self.parameters, self.inputs, self.states, self.variables,
                       self.outputs, self.components):
             names.update({name: item.loc for name, item in table.items()})
+        if self.multibody is not None:
+            names.update(self.multibody.signal_names())
         return names

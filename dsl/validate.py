@@ -6,6 +6,7 @@ import sympy
 
 from dynco.dsl import ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
+from dynco.dsl.multibody_validate import validate_multibody
 from dynco.dsl.names import IDENTIFIER, check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -28,7 +29,7 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
     for kind, table in _KINDS:
         if head in getattr(model, table):
             return kind
-    return None
+    return model.multibody.member_kind(head) if model.multibody is not None else None
 
 
 class _Validator:
@@ -49,6 +50,7 @@ class _Validator:
         self.signals(model)
         self.components(model)
         self.connections(model)
+        validate_multibody(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:
         seen: dict[str, tuple[str, SourceLoc]] = {}

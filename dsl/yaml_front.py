@@ -11,13 +11,14 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from dynco.dsl import ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression
+from dynco.dsl.multibody_yaml import read_multibody_section
 from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
-                  "equations", "components", "connect", "experiment")
+                  "equations", "components", "connect", "experiment", "multibody")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
-STATE_KEYS = ("start", "unit", "doc")
+STATE_KEYS = ("start", "unit", "doc", "nominal")
 VARIABLE_KEYS = ("expr", "unit", "doc")
 OUTPUT_KEYS = ("expr", "unit")
 COMPONENT_KEYS = ("model", "parameters", "start", "doc")
@@ -144,6 +145,15 @@ class _Model:
     def unit(self, fields: dict[str, Node], what: str) -> str | None:
         return self.text(fields["unit"], f"unit of {what}") if "unit" in fields else None
 
+    def nominal(self, fields: dict[str, Node], name: str) -> float:
+        if "nominal" not in fields:
+            return 1.0
+        value = self.number(fields["nominal"], f"nominal of {name}")
+        if value <= 0:
+            raise DyncoError(f"nominal of state {name!r} must be positive, got {value:g}",
+                             self.loc(fields["nominal"]), "give the state's typical magnitude")
+        return value
+
     def value_expr(self, fields: dict[str, Node], key: str, what: str):
         """A numeric field that may also be an expression of parameters; None if absent."""
         if key not in fields:
@@ -194,7 +204,8 @@ class _Model:
             start = self.value_expr(fields, "start", f"state {name}")
             model.states[name] = ir.State(
                 name, sympy.Integer(0) if start is None else start,
-                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node),
+                self.nominal(fields, name))
 
     def read_variables(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "variables"):
@@ -270,6 +281,9 @@ class _Model:
             raise DyncoError(f"cannot read connection {text!r}", self.loc(item),
                              "write `source -> component.input`, e.g. `ctrl.u -> plant.u`")
         return ir.Connection(parts[0], parts[1], self.loc(item))
+
+    def read_multibody(self, model: ir.ModelIR, node: Node) -> None:
+        model.multibody = read_multibody_section(self, node)
 
     def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
         exp = model.experiment

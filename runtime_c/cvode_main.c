@@ -45,6 +45,8 @@
 #define MIN_STEP_ULPS 8.0
 /* Beyond this many rows i * h no longer resolves the output times. */
 #define MAX_OUTPUT_INTERVALS 1e15
+/* rows when neither the model nor the command line gives an interval */
+#define DEFAULT_OUTPUT_INTERVALS 500
 
 typedef struct {
     double stop_time, rtol, atol, output_interval;
@@ -107,7 +109,8 @@ static void print_usage(FILE *out, const char *prog, const dy_model *m)
             "parameters:\n",
             prog, m->name, shortest(t, sizeof t, m->stop_time),
             shortest(r, sizeof r, m->rtol), shortest(a, sizeof a, m->atol),
-            shortest(h, sizeof h, m->output_interval),
+            m->output_interval > 0.0 ? shortest(h, sizeof h, m->output_interval)
+                                     : "stop time / 500",
             m->use_adams ? "--adams" : "--bdf");
     for (i = 0; i < m->n_free_params; ++i)
         fprintf(out, "  %s = %s\n", m->param_names[i],
@@ -681,8 +684,11 @@ static int simulate(const dy_model *m, const options *o, double *p, FILE *out)
     return status;
 }
 
-static int check_output_grid(const options *o)
+static int check_output_grid(options *o)
 {
+    if (!(o->output_interval > 0.0)) /* the model left it open */
+        o->output_interval =
+            o->stop_time > 0.0 ? o->stop_time / DEFAULT_OUTPUT_INTERVALS : 1.0;
     if (o->stop_time / o->output_interval > MAX_OUTPUT_INTERVALS) {
         fprintf(stderr, "dynco: --output-interval %g is too small for "
                         "--stop-time %g\n",

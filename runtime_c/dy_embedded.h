@@ -116,7 +116,9 @@ static inline void dy_iteration_matrix(int n, int m, const int *index, dy_real h
 }
 
 /* Implicit Euler, x1 = x + h f(t + h, x1), by exactly `iterations` Newton steps
- * from the explicit Euler predictor, so that the worst-case step time is fixed.
+ * from x1 = x, so that the worst-case step time is fixed. Starting from x rather
+ * than an explicit predictor keeps the first iterate bounded on stiff modes (the
+ * first Newton step is then the linearly implicit Euler step).
  * index: 0..n-1; work: n*n + 2 n reals; pivot: n ints. */
 static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
                                           const void *context, dy_real t, dy_real h,
@@ -124,14 +126,15 @@ static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
                                           dy_real *work, int *pivot)
 {
     dy_real *W = work, *x1 = work + n * n, *correction = x1 + n;
+    const dy_real t1 = t + h;
     int i, iteration;
-    f(context, t, x, correction);
-    dy_axpy(n, h, correction, x, x1);
+    for (i = 0; i < n; ++i)
+        x1[i] = x[i];
     for (iteration = 0; iteration < iterations; ++iteration) {
         dy_zero(n * n, W);
-        jac(context, t + h, x1, W);
+        jac(context, t1, x1, W);
         dy_iteration_matrix(n, n, index, h, W, W); /* in place: entry by entry */
-        f(context, t + h, x1, correction);
+        f(context, t1, x1, correction);
         for (i = 0; i < n; ++i)
             correction[i] = x[i] + h * correction[i] - x1[i];
         dy_lu_factor(n, W, pivot);

@@ -22,7 +22,7 @@ def hydraulic_actuator() -> Model:
     FL = m.input("FL", value=0, unit="N")
     y = m.state("y", start=0, unit="m")
     v = m.state("v", start=0, unit="m/s")
-    pD = m.state("pD", start=0, unit="Pa")
+    pD = m.state("pD", start=0, unit="Pa", nominal=1e6)
     m.output("pos", y)
     m.equation(der(y), v)
     m.equation(M * der(v), -B * v + A * pD - FL)

@@ -16,7 +16,7 @@ inputs:
 states:
   y:  {start: 0, unit: m,   doc: piston position}
   v:  {start: 0, unit: m/s, doc: piston velocity}
-  pD: {start: 0, unit: Pa,  doc: load pressure p1 - p2}
+  pD: {start: 0, unit: Pa,  nominal: 1e6, doc: load pressure p1 - p2}
 outputs:
   pos: y
 equations:

@@ -1,0 +1,271 @@
+"""embedded: DerivedModel -> C for a fixed-step loop on controller hardware.
+
+The generated `<m>.c/.h` hold only the model functions (right-hand side, Jacobian,
+outputs) and the `<m>_initialize / <m>_step / <m>_terminate` entry points; the
+integration methods and the LU solve are the hand-written runtime_c/dy_embedded.h,
+compiled into `<m>.c` in the model's precision.
+"""
+from __future__ import annotations
+
+import re
+from collections import Counter
+from dataclasses import dataclass, field
+
+import sympy
+from sympy.codegen.ast import float32, real
+
+from dynco.compiler.codegen import _environment, _Printer, c_stem
+from dynco.compiler.derive import CodeBlock, DerivedModel
+from dynco.compiler.opcount import count_operations, scaled
+from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.names import c_identifier
+from dynco.dsl.source import DyncoError, SourceLoc
+
+METHODS = ("euler", "rk4", "implicit-euler", "linearly-implicit-euler")
+REALS = ("float", "double")
+RUNTIME_HEADERS = ("dy_embedded.h",)
+
+
+@dataclass(frozen=True)
+class EmbeddedOptions:
+    method: str = "rk4"
+    dt: float = 1e-3
+    real: str = "double"
+    strict: bool = False
+    newton_iterations: int = 2
+    """Newton steps per implicit Euler step: fixed, so the step time is too."""
+    implicit: tuple[str, ...] | None = None
+    """States solved implicitly by linearly-implicit-euler; None: all of them."""
+    implicit_loc: SourceLoc | None = None
+
+    @property
+    def implicit_method(self) -> bool:
+        return self.method in ("implicit-euler", "linearly-implicit-euler")
+
+
+@dataclass
+class FunctionCost:
+    name: str
+    calls_per_step: int
+    operations: Counter
+
+
+@dataclass
+class EmbeddedCode:
+    """The model-specific files (`files`), the runtime headers they need, and the
+    operation counts of one step."""
+
+    stem: str
+    files: dict[str, str]
+    functions: list[FunctionCost]
+    method_operations: Counter
+    """Arithmetic of the integration method itself (dy_embedded.h), per step."""
+    runtime: tuple[str, ...] = RUNTIME_HEADERS
+    input_names: list[str] = field(default_factory=list)
+    output_names: list[str] = field(default_factory=list)
+
+    def operations_per_step(self) -> Counter:
+        total = Counter(self.method_operations)
+        for function in self.functions:
+            total.update(scaled(function.operations, function.calls_per_step))
+        return total
+
+
+def check_options(options: EmbeddedOptions, loc: SourceLoc) -> None:
+    if options.method not in METHODS:
+        raise DyncoError(f"unknown embedded method {options.method!r}", loc,
+                         f"choose one of {', '.join(METHODS)}")
+    if options.real not in REALS:
+        raise DyncoError(f"unknown real type {options.real!r}", loc, "choose float or double")
+    if not options.dt > 0:
+        raise DyncoError(f"the step dt must be positive, got {options.dt:g}", loc,
+                         "give --dt H, e.g. --dt 1/3000 for a 3 kHz loop")
+    if options.newton_iterations < 1:
+        raise DyncoError("implicit Euler needs at least one Newton iteration", loc)
+
+
+class _EmbeddedPrinter(_Printer):
+    """Literals and math functions in the chosen precision (1.5f, sinf in float)."""
+
+    def __init__(self, names: dict[sympy.Symbol, str], single: bool):
+        super().__init__(names)
+        self._single = single
+        if single:
+            self.type_aliases = {**self.type_aliases, real: float32}
+
+    def _number(self, value: float) -> str:
+        text = repr(value)
+        return text + "f" if self._single else text
+
+
+def generate_embedded(model: DerivedModel, output_names: list[str],
+                      options: EmbeddedOptions) -> EmbeddedCode:
+    """`<stem>.h`, `<stem>.c`, `<stem>_host.c` and a Makefile for the embedded loop."""
+    check_options(options, model.loc)
+    return _Generator(model, output_names, options).code()
+
+
+class _Generator:
+    def __init__(self, model: DerivedModel, output_names: list[str], options: EmbeddedOptions):
+        self.model = model
+        self.options = options
+        self.stem = c_stem(model.name)
+        self.inputs = [p for p in model.parameters if p.is_input]
+        self.params = [p for p in model.parameters if not p.is_input]
+        self.output_names = output_names
+        self.n = len(model.states)
+        self.implicit = self._implicit_states()
+        names: dict[sympy.Symbol, str] = {TIME: "t"}
+        names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
+        names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(self.params)})
+        names.update({symbol(p.name): f"u->{c_identifier(p.name)}" for p in self.inputs})
+        self.printer = _EmbeddedPrinter(names, single=options.real == "float")
+        self._check_parameters_independent_of_inputs()
+
+    def _implicit_states(self) -> list[int]:
+        if self.options.method != "linearly-implicit-euler":
+            return []
+        if self.options.implicit is None:
+            return list(range(self.n))
+        index = {s.name: i for i, s in enumerate(self.model.states)}
+        for name in self.options.implicit:
+            if name not in index:
+                raise DyncoError(f"{name!r} in the implicit group is not a state of "
+                                 f"{self.model.name}", self.options.implicit_loc or self.model.loc,
+                                 "states: " + ", ".join(index))
+        return sorted(index[name] for name in self.options.implicit)
+
+    def _check_parameters_independent_of_inputs(self) -> None:
+        inputs = {symbol(p.name) for p in self.inputs}
+        for par in self.params:
+            if par.value.free_symbols & inputs:
+                raise DyncoError(f"parameter {par.name} is computed from an input; the "
+                                 "embedded target holds parameters fixed during a step",
+                                 par.loc, "compute it as a variable instead")
+
+    # -- C text ---------------------------------------------------------------
+    def block(self, block: CodeBlock, target: str) -> dict:
+        temps = [(self.printer.doprint(s), self.printer.doprint(e)) for s, e in block.temporaries]
+        results = [(target.format(slot=slot), self.printer.doprint(e))
+                   for slot, e in block.results]
+        used = " ".join(e for _, e in temps + results)
+        return {"temps": temps, "results": results,
+                "uses_t": _uses(used, "t"), "uses_x": "x[" in used,
+                "uses_p": "p[" in used, "uses_u": "u->" in used,
+                "operations": count_operations([e for _, e in temps + results])}
+
+    def output_block(self) -> CodeBlock:
+        slots = {i: c_identifier(name) for i, name in enumerate(self.output_names)}
+        return _select(self.model.columns, slots)
+
+    def code(self) -> EmbeddedCode:
+        opts = self.options
+        upper = self.stem.upper()
+        rhs = self.block(self.model.rhs, "xdot[{slot}]")
+        jac = self.block(self.model.jacobian, "J[{slot}]") if opts.implicit_method else None
+        outputs = self.block(self.output_block(), "y->{slot}")
+        start = self.block(self.model.start, "x[{slot}]")
+        slot = {p.name: i for i, p in enumerate(self.params)}
+        dependent = [(f"p[{slot[self.model.parameters[i].name]}]", self.printer.doprint(e))
+                     for i, e in self.model.dependent if not self.model.parameters[i].is_input]
+        input_defaults = [(c_identifier(p.name), self.printer.doprint(p.value))
+                          for p in self.inputs]
+        context = dict(
+            stem=self.stem, upper=upper, m=self.model, opts=opts, n=self.n,
+            real="float" if opts.real == "float" else "double",
+            fabs="fabsf" if opts.real == "float" else "fabs",
+            dt=self.printer._number(float(opts.dt)), dt_value=float(opts.dt),
+            params=self.params, inputs=self.inputs, output_names=self.output_names,
+            c_identifier=c_identifier, c_string=lambda text: '"' + text + '"',
+            defaults=[self._default(p.value) for p in self.params],
+            input_defaults=input_defaults,
+            inputs_use_p=any("p[" in value for _, value in input_defaults),
+            dependent=dependent, rhs=rhs, jac=jac, outputs=outputs, start=start,
+            implicit=self.implicit, work_size=self.work_size(),
+            pivot_size=self.pivot_size(),
+            output_format="%.9g" if opts.real == "float" else "%.17g",
+        )
+        env = _environment()
+        files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
+                 f"{self.stem}.c": env.get_template("embedded.c.j2").render(context),
+                 f"{self.stem}_host.c": env.get_template("embedded_host.c.j2").render(context),
+                 "Makefile": env.get_template("embedded_makefile.j2").render(context)}
+        functions = [FunctionCost("rhs", self.rhs_calls(), rhs["operations"]),
+                     FunctionCost("outputs", 1, outputs["operations"])]
+        if jac is not None:
+            functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jac["operations"]))
+        return EmbeddedCode(self.stem, files, functions, self.method_operations(),
+                            input_names=[p.name for p in self.inputs],
+                            output_names=list(self.output_names))
+
+    def _default(self, value: sympy.Expr) -> str:
+        return self.printer._number(float(value)) if not value.free_symbols else "0"
+
+    # -- sizes and costs --------------------------------------------------------
+    def work_size(self) -> int:
+        n, m = self.n, len(self.implicit)
+        sizes = {"euler": n, "rk4": 5 * n, "implicit-euler": n * n + 2 * n,
+                 "linearly-implicit-euler": n * n + m * m + n + m}
+        return max(1, sizes[self.options.method])
+
+    def pivot_size(self) -> int:
+        if self.options.method == "implicit-euler":
+            return max(1, self.n)
+        return max(1, len(self.implicit))
+
+    def rhs_calls(self) -> int:
+        return {"euler": 1, "rk4": 4, "implicit-euler": self.options.newton_iterations,
+                "linearly-implicit-euler": 1}[self.options.method]
+
+    def jacobian_calls(self) -> int:
+        return self.options.newton_iterations if self.options.method == "implicit-euler" else 1
+
+    def method_operations(self) -> Counter:
+        """The real arithmetic of dy_embedded.h for one step, counted from its loops."""
+        n, m, method = self.n, len(self.implicit), self.options.method
+        fabs = "fabsf" if self.options.real == "float" else "fabs"
+        ops = Counter({"mul": 1})  # t = tick * dt
+        if method == "euler":
+            ops.update({"add": n, "mul": n})
+        elif method == "rk4":
+            ops.update({"add": 7 * n + 3, "mul": 5 * n, "div": n + 1})
+        elif method == "implicit-euler":
+            per_iteration = _iteration_matrix_ops(n) + _lu_ops(n, fabs)
+            per_iteration.update({"add": 3 * n, "mul": n})
+            ops.update(scaled(per_iteration, self.options.newton_iterations))
+            ops.update({"add": 1})
+        else:
+            ops.update(_iteration_matrix_ops(m) + _lu_ops(m, fabs))
+            ops.update({"mul": m + n, "add": n})
+        return +ops
+
+
+def _iteration_matrix_ops(m: int) -> Counter:
+    return Counter({"mul": m * m, "add": m * m})
+
+
+def _lu_ops(m: int, fabs: str) -> Counter:
+    """Factorisation with partial pivoting, then one forward and back substitution."""
+    triangle = m * (m - 1) // 2
+    elimination = (m - 1) * m * (2 * m - 1) // 6
+    return Counter({"div": triangle + m, "mul": elimination + 2 * triangle,
+                    "add": elimination + 2 * triangle, fabs: 2 * triangle,
+                    "compare": triangle})
+
+
+def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:
+    """The results of `block` in `slots`, renamed, with only the temporaries they need."""
+    results = [(slots[slot], e) for slot, e in block.results if slot in slots]
+    needed: set[sympy.Symbol] = set()
+    pending = set().union(*(e.free_symbols for _, e in results)) if results else set()
+    definitions = dict(block.temporaries)
+    while pending:
+        sym = pending.pop()
+        if sym in definitions and sym not in needed:
+            needed.add(sym)
+            pending |= definitions[sym].free_symbols
+    return CodeBlock([(s, e) for s, e in block.temporaries if s in needed], results)
+
+
+def _uses(text: str, name: str) -> bool:
+    return re.search(rf"(?<![\w>.]){name}\b", text) is not None
