@@ -2,11 +2,13 @@
 
 For the hydraulic P loop (examples/hydraulic/p_polynomial.yaml) and the cascade loop on
 the sine (examples/hydraulic/cascade_sine.yaml), at the tolerances and output grid of
-each model's experiment block, this times in one run:
+each model's experiment block (each state's atol scaled by its nominal, as dynco does),
+this times in one run:
 
 * dynco: the cached executable run as a subprocess, writing its CSV;
 * hand-written C on CVODE (benchmarks/handwritten/hydraulic_p.c, P loop only), as a
-  subprocess writing its CSV, built here with gcc -O2 by its own build line;
+  subprocess writing its CSV, built here with gcc -O2 by its own build line and
+  -DATOL_PD set to dynco's atol for pD;
 * scipy solve_ivp, LSODA and BDF, with a numpy right-hand side and the analytic
   (constant) Jacobian, t_eval on the grid; with and without numpy.savetxt of the result;
 * CasADi integrator('cvodes') on the grid: its construction, and a call with and
@@ -25,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import importlib
 import math
 import os
 import statistics
@@ -41,11 +44,14 @@ import numpy as np
 import yaml
 from scipy.integrate import solve_ivp
 
-from dynco.compiler.api import build, read_csv
+from dynco.compiler import build_model
+from dynco.compiler.api import read_csv
 from dynco.compiler.build import find_sundials
 
 ROOT = Path(__file__).resolve().parent.parent
 HANDWRITTEN_P = ROOT / "benchmarks" / "handwritten" / "hydraulic_p.c"
+PLANT_FILE = ROOT / "models" / "hydraulic" / "actuator.yaml"
+STATE_NAMES = ("y", "v", "pD")
 HANDWRITTEN_LIBS = ("sundials_cvode", "sundials_nvecserial", "sundials_sunmatrixdense",
                     "sundials_sunlinsoldense")
 REFERENCE_RTOL, REFERENCE_ATOL = 1e-12, 1e-14
@@ -160,18 +166,29 @@ def numpy_rhs(case: Case) -> Callable[[float, np.ndarray], np.ndarray]:
 
 # ---- the experiment ----------------------------------------------------------------
 
+def state_nominals() -> tuple[float, float, float]:
+    """The plant's state nominals: dynco gives each state atol * nominal."""
+    states = yaml.safe_load(PLANT_FILE.read_text())["states"]
+    y, v, pD = (float(states[name].get("nominal", 1.0)) for name in STATE_NAMES)
+    return y, v, pD
+
+
 @dataclass(frozen=True)
 class Experiment:
     stop_time: float
     rtol: float
     atol: float
     output_interval: float
+    nominal: tuple[float, float, float]
 
     @classmethod
     def of(cls, model_file: Path) -> "Experiment":
         block = yaml.safe_load(model_file.read_text())["experiment"]
         return cls(float(block["stop_time"]), float(block["rtol"]), float(block["atol"]),
-                   float(block["output_interval"]))
+                   float(block["output_interval"]), state_nominals())
+
+    def state_atol(self) -> np.ndarray:
+        return self.atol * np.array(self.nominal)
 
     def grid(self) -> np.ndarray:
         """dynco's output times: i * h, the last one exactly at stop_time."""
@@ -234,12 +251,14 @@ def executable_method(label: str, command: list[str], csv: Path,
 
 
 def scipy_method(case: Case, exp: Experiment, solver: str, csv: Path) -> Method:
-    rhs, jac, grid = numpy_rhs(case), jacobian(case), exp.grid()
+    rhs, grid, constant = numpy_rhs(case), exp.grid(), jacobian(case)
+    # BDF takes a constant Jacobian as an array; scipy's LSODA wants a function
+    jac = constant if solver == "BDF" else lambda t, x: constant
 
     def run() -> tuple[Trajectory, Timings]:
         started = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, exp.stop_time), np.zeros(3), method=solver,
-                        t_eval=grid, rtol=exp.rtol, atol=exp.atol, jac=jac)
+                        t_eval=grid, rtol=exp.rtol, atol=exp.state_atol(), jac=jac)
         solved = time.perf_counter()
         if not sol.success or sol.y.shape[1] != grid.size:
             raise SystemExit(f"scipy {solver} failed: {sol.message}")
@@ -252,10 +271,14 @@ def scipy_method(case: Case, exp: Experiment, solver: str, csv: Path) -> Method:
 
 
 def casadi_integrator(case: Case, exp: Experiment) -> ca.Function:
-    t, x = ca.SX.sym("t"), ca.SX.sym("x", 3)
-    ode = ca.vertcat(*derivatives(case, CASADI_OPS, t, x[0], x[1], x[2]))
+    """Integrates the states divided by their nominals: cvodes takes one abstol, and
+    this scaling gives each state atol * nominal, as dynco and scipy have."""
+    t, scaled = ca.SX.sym("t"), ca.SX.sym("x", 3)
+    y, v, pD = (scaled[i] * exp.nominal[i] for i in range(3))
+    rates = derivatives(case, CASADI_OPS, t, y, v, pD)
+    ode = ca.vertcat(*(rate / nominal for rate, nominal in zip(rates, exp.nominal)))
     options = {"reltol": exp.rtol, "abstol": exp.atol, "max_num_steps": 1000000}
-    return ca.integrator("hydraulic", "cvodes", {"t": t, "x": x, "ode": ode}, 0.0,
+    return ca.integrator("hydraulic", "cvodes", {"t": t, "x": scaled, "ode": ode}, 0.0,
                          list(exp.grid()), options)
 
 
@@ -269,10 +292,11 @@ def casadi_construct_method(case: Case, exp: Experiment) -> Method:
 
 def casadi_call_method(case: Case, exp: Experiment, csv: Path) -> Method:
     integrator, grid = casadi_integrator(case, exp), exp.grid()
+    nominal = np.array(exp.nominal)[:, np.newaxis]
 
     def run() -> tuple[Trajectory, Timings]:
         started = time.perf_counter()
-        states = integrator(x0=[0.0, 0.0, 0.0])["xf"].full()
+        states = integrator(x0=[0.0, 0.0, 0.0])["xf"].full() * nominal
         solved = time.perf_counter()
         write_csv(csv, case, grid, states)
         written = time.perf_counter()
@@ -301,17 +325,14 @@ def compile_handwritten(source: Path, out: Path, defines: list[str]) -> Path:
 
 
 def handwritten_methods(case: Case, exp: Experiment, work: Path) -> list[Method]:
-    """Uniform atol as dynco's (-DATOL_PD), and the program's own atol(pD) = 1e-4 Pa."""
+    """The program has atol 1e-10 for y and v; its atol for pD is set to dynco's."""
     if case.handwritten is None:
         return []
-    variants = (("hand-written C, same atol", ["-DATOL_PD=" + repr(exp.atol)], "hand_same"),
-                ("hand-written C, atol(pD) 1e-4 Pa", [], "hand_own"))
-    methods = []
-    for label, defines, stem in variants:
-        exe = compile_handwritten(case.handwritten, work / stem, defines)
-        csv = work / f"{stem}.csv"
-        methods.append(executable_method(label, [str(exe), str(csv)], csv, exp.grid()))
-    return methods
+    atol_pD = exp.atol * exp.nominal[STATE_NAMES.index("pD")]
+    exe = compile_handwritten(case.handwritten, work / "handwritten",
+                              [f"-DATOL_PD={atol_pD!r}"])
+    csv = work / "handwritten.csv"
+    return [executable_method("hand-written C + CSV", [str(exe), str(csv)], csv, exp.grid())]
 
 
 # ---- timing and report -------------------------------------------------------------
@@ -338,7 +359,7 @@ def largest_difference(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(a - b).max())
 
 
-def print_table(case: Case, rows: list[Row], reference: Trajectory) -> float:
+def print_table(rows: list[Row], reference: Trajectory) -> float:
     """Prints the case's table; returns the largest difference from dynco's trajectory."""
     dynco, worst = rows[0], 0.0
     base = statistics.median(dynco.seconds)
@@ -382,14 +403,14 @@ def timed(action: Callable[[], object]) -> tuple[object, float]:
 
 def build_all(repeats: int) -> dict[Path, Path]:
     """Builds every case cold, then again from the cache; prints both times."""
-    _, import_seconds = timed(lambda: __import__("dynco.compiler.pipeline"))
+    _, import_seconds = timed(lambda: importlib.import_module("dynco.compiler.pipeline"))
     print(f"import of the derivation pipeline (sympy, pint, ...): {import_seconds:.2f} s")
     executables = {}
     for case in CASES:
-        executables[case.model_file], cold = timed(lambda: build(case.model_file))
-        cached = statistics.median(timed(lambda: build(case.model_file))[1]
+        executables[case.model_file], cold = timed(lambda: build_model(case.model_file))
+        cached = statistics.median(timed(lambda: build_model(case.model_file))[1]
                                    for _ in range(repeats))
-        print(f"dynco.compiler.build {case.model_file.name}: cold {cold:.2f} s "
+        print(f"dynco.compiler.build_model {case.model_file.name}: cold {cold:.2f} s "
               f"(derive + gcc), cached {cached * 1e3:.2f} ms (median of {repeats})")
     return executables
 
@@ -402,18 +423,19 @@ def benchmark_case(case: Case, executable: Path, repeats: int, work: Path) -> fl
     subprocess.run([str(executable), *exp.flags(), "--rtol", repr(REFERENCE_RTOL),
                     "--atol", repr(REFERENCE_ATOL), "--digits", "17",
                     "--output", str(reference_csv)], check=True)
-    methods = [executable_method("dynco executable", [str(executable), *exp.flags(),
+    methods = [executable_method("dynco executable + CSV", [str(executable), *exp.flags(),
                                                       "--output", str(csv)], csv, grid),
                *handwritten_methods(case, exp, work),
                scipy_method(case, exp, "LSODA", work / "lsoda.csv"),
                scipy_method(case, exp, "BDF", work / "bdf.csv"),
                casadi_construct_method(case, exp),
                casadi_call_method(case, exp, work / "casadi.csv")]
+    nominals = ", ".join(f"{n:g}" for n in exp.nominal)
     print(f"\n{case.name} ({case.model_file.relative_to(ROOT)}): {exp.stop_time:g} s, "
-          f"rtol {exp.rtol:g}, atol {exp.atol:g}, {grid.size} rows; "
+          f"rtol {exp.rtol:g}, atol {exp.atol:g} x nominal ({nominals}), {grid.size} rows; "
           f"median of {repeats} rounds")
     rows = time_methods(methods, repeats)
-    return print_table(case, rows, trajectory_of_csv(reference_csv, grid))
+    return print_table(rows, trajectory_of_csv(reference_csv, grid))
 
 
 def parse_args() -> argparse.Namespace:

@@ -9,9 +9,10 @@ import sympy
 from sympy.printing.c import C99CodePrinter
 
 from dynco.compiler.derive import CodeBlock, DerivedModel
+from dynco.compiler.derive_program import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
-RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c")
+RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c", "dy_linalg.c")
 
 
 @dataclass
@@ -53,7 +54,7 @@ class _Printer(C99CodePrinter):
 
     def _print_Pow(self, expr):
         base, exp = expr.args
-        if exp.is_Integer and 2 <= abs(int(exp)) <= 4:
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:  # gcc keeps pow() for these otherwise
             product = "*".join([self.parenthesize(base, 100)] * abs(int(exp)))
             return product if exp > 0 else f"{self._number(1.0)}/({product})"
         if exp == -1:
@@ -67,6 +68,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
     names = {TIME: "t"}
     names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
     names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(model.parameters)})
+    if model.program is not None:
+        names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
     printer = _Printer(names)
     env = _environment()
     context = dict(
@@ -80,6 +83,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
                   if any(s.nominal != 1.0 for s in model.states) else []),
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
+        program=None if model.program is None else _program(printer, model.program),
     )
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
              f"{stem}_model.h": env.get_template("model.h.j2").render(context)}
@@ -92,6 +96,25 @@ def _environment() -> jinja2.Environment:
                              lstrip_blocks=True, keep_trailing_newline=True)
     env.filters["c_string"] = _c_string
     return env
+
+
+def _program(printer: _Printer, program: Program) -> dict:
+    """The steps of a straight-line program, printed; solve steps say how to solve."""
+    steps = []
+    for step in program.steps:
+        if isinstance(step, SolveStep):
+            n = step.system.size
+            printed = _block(printer, step.entries)
+            printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]",
+                                   expr) for slot, expr in printed["results"]]
+            steps.append({**printed, "n": n, "solution": step.solution,
+                          "solver": "dy_cholesky_solve" if step.cholesky else "dy_lu_solve"})
+        else:
+            printed = _block(printer, step)
+            printed["results"] = [(f"v[{slot}]", expr) for slot, expr in printed["results"]]
+            steps.append({**printed, "n": 0})
+    return {"n_values": program.n_values, "steps": steps,
+            **{flag: any(s[flag] for s in steps) for flag in ("uses_t", "uses_x", "uses_p")}}
 
 
 def _block(printer: _Printer, block: CodeBlock) -> dict:
