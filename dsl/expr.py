@@ -325,9 +325,12 @@ def _parse_tokens(source: _Source, tokens: list[tokenize.TokenInfo], numeric: bo
         _fail(source.at(origin[0]), "the expression is too long or too deeply nested to parse",
               "split it with intermediate variables")
     builder = _Builder(source, code, origin)
-    if numeric:
-        return builder.number(tree.body, 0)
-    return builder.value(tree.body, 0)
+    result = builder.number(tree.body, 0) if numeric else builder.value(tree.body, 0)
+    # Each node checks only what sympy's evaluation put at its top; this catches the rest,
+    # such as the zoo inside 2/0^x = 2*zoo**x.
+    if result.has(*_INVALID_VALUES):
+        _fail(source.at(origin[0]), *_INVALID)
+    return result
 
 
 def _python_code(source: _Source, tokens: list[tokenize.TokenInfo]) -> tuple[str, list[int]]:
@@ -353,13 +356,17 @@ def _python_code(source: _Source, tokens: list[tokenize.TokenInfo]) -> tuple[str
 
 
 _INVALID_VALUES = frozenset({sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I})
+_INVALID = (
+    "this is infinite, undefined, complex or out of range for a double",
+    "look for a division by zero, log(0), sqrt or a fractional power of a negative number, "
+    "or a result beyond 1.8e308",
+)
 _COMPARISONS: dict[type, Callable[[sympy.Expr, sympy.Expr], Boolean]] = {
     ast.Lt: sympy.Lt, ast.LtE: sympy.Le, ast.Gt: sympy.Gt, ast.GtE: sympy.Ge,
     ast.Eq: sympy.Eq, ast.NotEq: sympy.Ne,
 }
 _NODE_ERRORS: dict[type, tuple[str, str]] = {
     ast.Tuple: ("tuples are not allowed", "commas only separate function arguments"),
-    ast.Starred: ("starred arguments are not allowed", _HINT),
 }
 
 
@@ -445,9 +452,7 @@ class _Builder:
         except Exception as exc:  # sympy is third-party code fed user input: report any failure
             self.fail(node, f"sympy cannot evaluate this: {type(exc).__name__}: {exc}")
         if not ok:
-            self.fail(node, "this is infinite, undefined, complex or out of range for a double",
-                      "look for a division by zero, log(0), sqrt or a fractional power of a "
-                      "negative number, or a result beyond 1.8e308")
+            self.fail(node, *_INVALID)
         return result
 
     def logic(self, node: ast.expr, function: Callable[..., Boolean], *args: object) -> Boolean:

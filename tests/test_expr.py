@@ -292,6 +292,7 @@ def test_hostile_input_is_a_located_error(text: str, marker: str) -> None:
     ("2^5000", "2"),
     ("exp(exp(exp(100)))", "exp", 1),
     ("exp(1000) > 0", "exp"),
+    ("x + 2/0^y", "x"),
     ("x*10^300*10^300", "10", 1),
     ("x +", "x"),
     ("x y", "y"),
@@ -434,7 +435,7 @@ def test_fuzz_token_soup(text: str) -> None:
 
 
 def _checked(result: object) -> object:
-    assert is_result(result), result
+    assert is_result(result) and not result.has(*INVALID), result
     return result
 
 
@@ -514,8 +515,12 @@ def direct(tree: tuple) -> tuple[sympy.Expr, bool]:
 def test_printed_trees_parse_back(tree: tuple) -> None:
     text, _ = render(tree)
     expected, finite = direct(tree)
-    if not finite:
-        with pytest.raises(DyncoError):
-            parse(text)
+    if finite:
+        assert parse(text) == expected, text
         return
-    assert parse(text) == expected, text
+    # Through an infinite or complex step the parser may refuse; if it accepts, it must agree.
+    try:
+        parsed = parse(text)
+    except DyncoError:
+        return
+    assert parsed == expected and not parsed.has(*INVALID), text
