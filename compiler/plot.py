@@ -12,7 +12,7 @@ def plot(result: SimulationResult, path: Path, title: str = "", names: list[str]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    shown = (names or result.names)[:max_panels]
+    shown = _distinct(result, names or result.names)[:max_panels]
     fig, axes = plt.subplots(len(shown), 1, sharex=True, squeeze=False,
                              figsize=(8, 1.9 * len(shown) + 0.8))
     for ax, name in zip(axes[:, 0], shown):
@@ -25,3 +25,13 @@ def plot(result: SimulationResult, path: Path, title: str = "", names: list[str]
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _distinct(result: SimulationResult, names: list[str]) -> list[str]:
+    """Names whose columns differ from every earlier one (outputs often alias states)."""
+    import numpy as np
+    kept: list[str] = []
+    for name in names:
+        if not any(np.array_equal(result[name], result[other]) for other in kept):
+            kept.append(name)
+    return kept
