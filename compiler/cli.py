@@ -5,6 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from dynco.compiler.embedded_cli import add_embedded_arguments, build_embedded_command
 from dynco.dsl.source import DyncoError
 
 EXIT_USER_ERROR = 2
@@ -43,6 +44,7 @@ def _parser() -> argparse.ArgumentParser:
     build = sub.add_parser("build", help="generate C and compile the simulation executable")
     build.add_argument("model")
     build.add_argument("-o", "--output-dir", type=Path, help="directory for sources and executable")
+    add_embedded_arguments(build)
     build.set_defaults(run=_build)
 
     sim = sub.add_parser("simulate", help="build (cached) and run; write CSV and a plot")
@@ -84,6 +86,8 @@ def _unit(unit: str | None) -> str:
 
 
 def _build(args) -> int:
+    if args.target == "embedded":
+        return build_embedded_command(args, _progress)
     from dynco.compiler.api import build_model
     from dynco.compiler.build import export
     executable = build_model(args.model, _progress)

@@ -56,7 +56,8 @@ class _Printer(C99CodePrinter):
         base, exp = expr.args
         if exp.is_Integer and 2 <= abs(int(exp)) <= 8:  # gcc keeps pow() for these otherwise
             product = "*".join([self.parenthesize(base, 100)] * abs(int(exp)))
-            return product if exp > 0 else f"{self._number(1.0)}/({product})"
+            # parenthesised: Mul prints a denominator z^2 as `/z^2`, which must not become `/z*z`
+            return f"({product})" if exp > 0 else f"{self._number(1.0)}/({product})"
         if exp == -1:
             return f"{self._number(1.0)}/{self.parenthesize(base, 100)}"
         return super()._print_Pow(expr)
@@ -110,9 +111,11 @@ def _program(printer: _Printer, program: Program) -> dict:
             steps.append({**printed, "n": n, "solution": step.solution,
                           "solver": "dy_cholesky_solve" if step.cholesky else "dy_lu_solve"})
         else:
-            printed = _block(printer, step)
-            printed["results"] = [(f"v[{slot}]", expr) for slot, expr in printed["results"]]
-            steps.append({**printed, "n": 0})
+            statements = [(f"v[{target}]" if isinstance(target, int)
+                           else f"const double {printer.doprint(target)}", printer.doprint(expr))
+                          for target, expr in step.statements]
+            steps.append({"temps": [], "results": statements, "n": 0,
+                          **_uses(" ".join(e for _, e in statements))})
     return {"n_values": program.n_values, "steps": steps,
             **{flag: any(s[flag] for s in steps) for flag in ("uses_t", "uses_x", "uses_p")}}
 
@@ -121,9 +124,13 @@ def _block(printer: _Printer, block: CodeBlock) -> dict:
     temps = [(printer.doprint(s), printer.doprint(e)) for s, e in block.temporaries]
     results = [(slot, printer.doprint(e)) for slot, e in block.results]
     text = " ".join(e for _, e in temps + results)
-    return {"temps": temps, "results": results,
-            "uses_t": bool(re.search(r"\bt\b", text)),
-            "uses_x": "x[" in text, "uses_p": "p[" in text}
+    return {"temps": temps, "results": results, **_uses(text)}
+
+
+def _uses(text: str) -> dict[str, bool]:
+    """Which of the arguments t, x, p printed code reads."""
+    return {"uses_t": bool(re.search(r"\bt\b", text)), "uses_x": "x[" in text,
+            "uses_p": "p[" in text}
 
 
 def _default(value: sympy.Expr) -> str:

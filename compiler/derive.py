@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import sympy
 
@@ -10,6 +11,9 @@ from dynco.compiler.structure import OdeSystem
 from dynco.dsl import ir
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import SourceLoc
+
+if TYPE_CHECKING:
+    from dynco.compiler.derive_program import Program
 
 
 @dataclass
@@ -39,10 +43,33 @@ class DerivedModel:
     columns: CodeBlock
     experiment: ir.Experiment
     sources: tuple[str, ...]
+    program: "Program | None" = None
+    """Set when linear systems are solved numerically: rhs and columns then read the
+    program's values, and there is no analytic Jacobian (the solver differences)."""
 
 
 def derive(ode: OdeSystem) -> DerivedModel:
     """Substitute the assignments, differentiate, and share common subexpressions."""
+    if ode.linear_systems:
+        # derive_program builds on this module's CodeBlock, hence the late import
+        from dynco.compiler.derive_program import program_blocks
+        rhs, jacobian, columns, program = program_blocks(ode)
+    else:
+        rhs, jacobian, columns = _inlined_blocks(ode)
+        program = None
+    params = ode.parameters
+    n_free = sum(1 for p in params if p.free)
+    return DerivedModel(
+        name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
+        n_free=n_free, column_names=[name for name, _ in ode.columns],
+        dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
+        start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
+        rhs=rhs, jacobian=jacobian, columns=columns,
+        experiment=ode.experiment, sources=ode.sources, program=program)
+
+
+def _inlined_blocks(ode: OdeSystem) -> tuple[CodeBlock, CodeBlock, CodeBlock]:
+    """rhs, analytic Jacobian and columns with every assignment substituted."""
     values: dict[sympy.Symbol, sympy.Expr] = {}
     for sym, expr in ode.assignments:
         values[sym] = expr.xreplace(values)
@@ -51,18 +78,10 @@ def derive(ode: OdeSystem) -> DerivedModel:
     n = len(x)
     jac = [(row + n * col, _regular(sympy.diff(f[row], x[col])))
            for col in range(n) for row in range(n)]
-    params = ode.parameters
-    n_free = sum(1 for p in params if p.free)
-    return DerivedModel(
-        name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
-        n_free=n_free, column_names=[name for name, _ in ode.columns],
-        dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
-        start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
-        rhs=shared_subexpressions(list(enumerate(f))),
-        jacobian=shared_subexpressions([(k, e) for k, e in jac if e != 0]),
-        columns=shared_subexpressions(
-            [(i, e.xreplace(values)) for i, (_, e) in enumerate(ode.columns)]),
-        experiment=ode.experiment, sources=ode.sources)
+    return (shared_subexpressions(list(enumerate(f))),
+            shared_subexpressions([(k, e) for k, e in jac if e != 0]),
+            shared_subexpressions(
+                [(i, e.xreplace(values)) for i, (_, e) in enumerate(ode.columns)]))
 
 
 def shared_subexpressions(results: list[tuple[int, sympy.Expr]]) -> CodeBlock:

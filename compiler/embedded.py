@@ -17,12 +17,11 @@ from sympy.codegen.ast import float32, real
 from dynco.compiler.codegen import _environment, _Printer, c_stem
 from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler.opcount import count_operations, scaled
+from dynco.dsl.embedded_section import METHODS, REALS
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 
-METHODS = ("euler", "rk4", "implicit-euler", "linearly-implicit-euler")
-REALS = ("float", "double")
 RUNTIME_HEADERS = ("dy_embedded.h",)
 
 
@@ -102,6 +101,10 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
                       options: EmbeddedOptions) -> EmbeddedCode:
     """`<stem>.h`, `<stem>.c`, `<stem>_host.c` and a Makefile for the embedded loop."""
     check_options(options, model.loc)
+    if getattr(model, "program", None) is not None:
+        raise DyncoError(f"{model.name} solves linear systems numerically at run time, which "
+                         "the embedded target does not support yet", model.loc,
+                         "build it for the simulation target")
     return _Generator(model, output_names, options).code()
 
 
@@ -184,6 +187,7 @@ class _Generator:
             implicit=self.implicit, work_size=self.work_size(),
             pivot_size=self.pivot_size(),
             output_format="%.9g" if opts.real == "float" else "%.17g",
+            default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),

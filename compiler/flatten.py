@@ -1,12 +1,16 @@
 """flatten: hierarchical ModelIR -> FlatModel with dotted names and connections expanded."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import sympy
 
+from dynco.compiler.linear_system import LinearSystem
+from dynco.compiler.multibody_flatten import merge_multibody, prefixed_multibody
 from dynco.dsl import ir
+from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.expr import names_in, symbol
+from dynco.dsl.multibody_ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
 
@@ -26,14 +30,8 @@ class FlatParameter:
         return not self.value.free_symbols
 
 
-@dataclass
-class FlatState:
-    name: str
-    start: sympy.Expr
-    unit: str | None
-    doc: str
-    loc: SourceLoc
-    nominal: float = 1.0
+FlatState = ir.State
+"""A flat state is a State under its dotted name."""
 
 
 @dataclass
@@ -76,12 +74,20 @@ class FlatModel:
     equations: list[FlatEquation] = field(default_factory=list)
     experiment: ir.Experiment = field(default_factory=ir.Experiment)
     sources: tuple[str, ...] = ()
+    multibody: MultibodyIR | None = None
+    """Every component's multibody section, merged under prefixed names (compiler.mechanics)."""
+    linear_systems: list[LinearSystem] = field(default_factory=list)
+    """Derivatives determined by numerically solved linear systems (from compiler.mechanics)."""
+    lyapunov: LyapunovSection | None = None
+    """The top-level model's certificate; top-level names need no prefix."""
+    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
 
 
 def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment,
-                     sources=model.sources)
+                     sources=model.sources, lyapunov=model.lyapunov,
+                     operating_points=model.operating_points)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
     for name, out in model.outputs.items():
         flat.outputs[name] = FlatOutput(name, out.expr, out.unit, out.loc)
@@ -114,8 +120,7 @@ class _Flattener:
             self.add_input(prefix + name, inp, connected.get(name), rename)
         for name, st in model.states.items():
             start = start_values.get(name, rename(st.start))
-            self.flat.states[prefix + name] = FlatState(prefix + name, start, st.unit, st.doc,
-                                                        st.loc, st.nominal)
+            self.flat.states[prefix + name] = replace(st, name=prefix + name, start=start)
         for name, var in model.variables.items():
             expr = None if var.expr is None else rename(var.expr)
             self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,
@@ -127,8 +132,23 @@ class _Flattener:
         for eq in model.equations:
             self.flat.equations.append(
                 FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc))
+        if model.multibody is not None:
+            self.add_multibody(model.multibody, prefix, rename, start_values)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
+
+    def add_multibody(self, system: MultibodyIR, prefix: str, rename,
+                      start_values: dict[str, sympy.Expr]) -> None:
+        """Coordinates and speeds become states, measures variables; the rest is merged."""
+        renamed = prefixed_multibody(system, prefix, rename)
+        for local, item in (*system.coordinates.items(), *system.speeds.items()):
+            start = start_values.get(local, rename(item.start))
+            self.flat.states[prefix + local] = FlatState(prefix + local, start, item.unit,
+                                                         item.doc, item.loc)
+        for measure in renamed.measures.values():
+            self.flat.variables[measure.name] = FlatVariable(measure.name, None, measure.unit,
+                                                             measure.doc, measure.loc)
+        self.flat.multibody = merge_multibody(self.flat.multibody, renamed)
 
     def add_input(self, name: str, inp: ir.Input, source: sympy.Expr | None, rename) -> None:
         if source is not None:

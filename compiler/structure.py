@@ -8,15 +8,17 @@ defined variables is an algebraic loop and an error.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import networkx as nx
 import sympy
 from networkx.algorithms import bipartite
 from sympy.solvers.solveset import NonlinearError
 
-from dynco.compiler.flatten import FlatModel, FlatParameter, FlatState
+from dynco.compiler.flatten import FlatEquation, FlatModel, FlatParameter, FlatState
+from dynco.compiler.linear_system import LinearSystem
 from dynco.dsl import ir
+from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.expr import der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -40,6 +42,15 @@ class OdeSystem:
     """Top-level outputs, states, then written-out variables, as CSV columns."""
     experiment: ir.Experiment
     sources: tuple[str, ...]
+    outputs: list[str] = field(default_factory=list)
+    """The top-level outputs: the first len(outputs) columns."""
+    equations: list[FlatEquation] = field(default_factory=list)
+    """The equations as written (for compiler.analysis)."""
+    lyapunov: LyapunovSection | None = None
+    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
+    linear_systems: list[tuple[int, LinearSystem]] = field(default_factory=list)
+    """(position, system): solved numerically after the first `position` assignments;
+    the derivatives it determines have no assignment."""
 
 
 def derivative_symbol(state: str) -> sympy.Symbol:
@@ -55,6 +66,8 @@ class _Node:
     definition: sympy.Expr | None
     loc: SourceLoc
     label: str
+    system: LinearSystem | None = None
+    """The numerically solved linear system that determines this unknown, if any."""
 
 
 def analyse_structure(flat: FlatModel) -> OdeSystem:
@@ -64,18 +77,21 @@ def analyse_structure(flat: FlatModel) -> OdeSystem:
     _check_derivatives_known(flat, residuals, to_dummy)
     unknowns = {derivative_symbol(s): f"der({s})" for s in flat.states}
     unknowns.update({symbol(n): n for n, v in flat.variables.items() if v.expr is None})
-    nodes = _match(flat, residuals, unknowns)
+    system_nodes = _system_nodes(flat.linear_systems, to_dummy)
+    nodes = _match(flat, residuals, {u: n for u, n in unknowns.items() if u not in system_nodes})
+    nodes.update(system_nodes)
     for name, var in flat.variables.items():
         if var.expr is not None:
             nodes[symbol(name)] = _Node(symbol(name), None, var.expr, var.loc, name)
-    assignments = _solve_in_order(nodes)
+    assignments, systems = _solve_in_order(nodes)
     columns = [(n, out.expr) for n, out in flat.outputs.items()]
     columns += [(n, symbol(n)) for n in flat.states]
     columns += [(n, symbol(n)) for n, v in flat.variables.items() if not v.alias]
     return OdeSystem(flat.name, flat.doc, flat.loc, list(flat.states.values()),
                      _order_parameters(flat), assignments,
                      [derivative_symbol(s) for s in flat.states], columns, flat.experiment,
-                     flat.sources)
+                     flat.sources, list(flat.outputs), flat.equations, flat.lyapunov,
+                     flat.operating_points, linear_systems=systems)
 
 
 def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:
@@ -148,7 +164,33 @@ def _raise_undetermined(flat, residuals, unknown, label) -> None:
                      "the model has fewer equations than unknowns")
 
 
-def _solve_in_order(nodes: dict[sympy.Symbol, _Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+def _system_nodes(systems: list[LinearSystem], to_dummy) -> dict[sympy.Symbol, _Node]:
+    """One node per unknown of each system; each depends on all of the system's inputs
+    and on the other unknowns, so that the system stays one block."""
+    nodes = {}
+    for system in systems:
+        system.matrix = {k: e.xreplace(to_dummy) for k, e in system.matrix.items()}
+        system.rhs = [e.xreplace(to_dummy) for e in system.rhs]
+        unknowns = [derivative_symbol(s) for s in system.states]
+        inputs = sympy.Tuple(*system.expressions(), *unknowns)
+        for unknown, state in zip(unknowns, system.states):
+            nodes[unknown] = _Node(unknown, None, inputs, system.loc, f"der({state})", system)
+    return nodes
+
+
+def _system_block(block: list[_Node]) -> LinearSystem:
+    system = block[0].system
+    if len(block) != system.size or any(node.system is not system for node in block):
+        _raise_loop(block)
+    unknowns = {derivative_symbol(s) for s in system.states}
+    if any(e.free_symbols & unknowns for e in system.expressions()):
+        raise DyncoError(f"algebraic loop: {system.label} depends on its own unknowns",
+                         system.loc, "forces may not depend on accelerations")
+    return system
+
+
+def _solve_in_order(nodes: dict[sympy.Symbol, _Node]
+                    ) -> tuple[list[tuple[sympy.Symbol, sympy.Expr]], list[tuple[int, LinearSystem]]]:
     graph = nx.DiGraph()
     graph.add_nodes_from(nodes)
     for sym, node in nodes.items():
@@ -157,10 +199,15 @@ def _solve_in_order(nodes: dict[sympy.Symbol, _Node]) -> list[tuple[sympy.Symbol
                              if dep != sym or node.residual is None)
     condensed = nx.condensation(graph)
     assignments: list[tuple[sympy.Symbol, sympy.Expr]] = []
+    systems: list[tuple[int, LinearSystem]] = []
     for block_id in nx.topological_sort(condensed):
         members = sorted(condensed.nodes[block_id]["members"], key=lambda s: s.name)
-        assignments.extend(_solve_block([nodes[m] for m in members]))
-    return assignments
+        block = [nodes[m] for m in members]
+        if any(node.system is not None for node in block):
+            systems.append((len(assignments), _system_block(block)))
+            continue
+        assignments.extend(_solve_block(block))
+    return assignments, systems
 
 
 def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:

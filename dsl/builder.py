@@ -14,6 +14,8 @@ import sympy
 
 from dynco.dsl import ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
+from dynco.dsl.multibody_builder import Multibody
+from dynco.dsl.multibody_ir import MultibodyIR
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate import validate
 from dynco.dsl.yaml_front import load_model_file
@@ -117,6 +119,12 @@ class Model:
             else:
                 raise DyncoError(f"unknown experiment setting {key!r}", loc,
                                  "use stop_time, rtol, atol, output_interval or solver")
+
+    def multibody(self) -> Multibody:
+        """The model's multibody section (created on first use)."""
+        if self._ir.multibody is None:
+            self._ir.multibody = MultibodyIR(_caller())
+        return Multibody(self._ir.multibody, _expr)
 
     def build(self) -> ir.ModelIR:
         return validate(self._ir)

@@ -5,6 +5,8 @@ from dataclasses import dataclass, field
 
 import sympy
 
+from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
+from dynco.dsl.embedded_section import EmbeddedSection
 from dynco.dsl.multibody_ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
@@ -119,6 +121,11 @@ class ModelIR:
     sources: tuple[str, ...] = ()
     """Every file the model was read from, itself first (for build caching)."""
     multibody: MultibodyIR | None = None
+    embedded: EmbeddedSection | None = None
+    """Defaults of the embedded target (dsl/embedded_section.py)."""
+    lyapunov: LyapunovSection | None = None
+    """A candidate Lyapunov function for `dynco analyze` (dsl/analysis_section.py)."""
+    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
 
     def signal_names(self) -> dict[str, SourceLoc]:
         """Every name this model declares, with where it was declared."""

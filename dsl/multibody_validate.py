@@ -79,6 +79,9 @@ class _Checker:
         except nx.NetworkXNoCycle:
             return
         names = [edge[0] for edge in cycle]
+        order = list(self.system.frames)
+        first = names.index(min(names, key=order.index))
+        names = names[first:] + names[:first]  # start at the frame declared first
         raise DyncoError(f"frames form a cycle: {' -> '.join(names + names[:1])}",
                          self.system.frames[names[0]].loc,
                          "every frame needs a chain of parents that ends at `world`")
@@ -119,7 +122,8 @@ class _Checker:
                 raise DyncoError(f"body {name} is fixed in the world frame", body.loc,
                                  "a body fixed in the world does not move; leave it out")
             exprs = [body.mass, *body.cg, *[e for row in body.inertia for e in row]]
-            self.restricted(exprs, set(self.model.parameters), body.loc, f"the mass properties of body {name}", "parameters")
+            self.restricted(exprs, set(self.model.parameters), body.loc,
+                            f"the mass properties of body {name}", "parameters")
 
     def forces(self) -> None:
         for force in self.system.forces:

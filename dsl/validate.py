@@ -6,6 +6,7 @@ import sympy
 
 from dynco.dsl import ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
+from dynco.dsl.analysis_section import validate_analysis_sections
 from dynco.dsl.multibody_validate import validate_multibody
 from dynco.dsl.names import IDENTIFIER, check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -51,6 +52,7 @@ class _Validator:
         self.components(model)
         self.connections(model)
         validate_multibody(model, member_kind)
+        validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:
         seen: dict[str, tuple[str, SourceLoc]] = {}

@@ -11,11 +11,14 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from dynco.dsl import ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression
+from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_points
+from dynco.dsl.embedded_section import read_embedded_section
 from dynco.dsl.multibody_yaml import read_multibody_section
 from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
-                  "equations", "components", "connect", "experiment", "multibody")
+                  "equations", "components", "connect", "experiment", "multibody", "embedded",
+                  "lyapunov", "operating_points")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal")
@@ -284,6 +287,15 @@ class _Model:
 
     def read_multibody(self, model: ir.ModelIR, node: Node) -> None:
         model.multibody = read_multibody_section(self, node)
+
+    def read_embedded(self, model: ir.ModelIR, node: Node) -> None:
+        model.embedded = read_embedded_section(self, node)
+
+    def read_lyapunov(self, model: ir.ModelIR, node: Node) -> None:
+        model.lyapunov = read_lyapunov_section(self, node)
+
+    def read_operating_points(self, model: ir.ModelIR, node: Node) -> None:
+        model.operating_points = read_operating_points(self, node)
 
     def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
         exp = model.experiment

@@ -1,0 +1,255 @@
+"""The range of one parameter over which the linearised loop is stable.
+
+Routh-Hurwitz on the characteristic polynomial, symbolic in the parameter, when its
+coefficients are rational in it (and the equilibrium does not move with it); otherwise a
+search over a logarithmic grid with bisection. Either way every interval is checked
+against the eigenvalues of A at a point inside it, and every boundary just inside and
+just outside.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import sympy
+
+from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
+from dynco.compiler.analysis.linearise import jacobians
+from dynco.compiler.analysis.system import ClosedLoop, exact, resolve_parameter
+from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.source import DyncoError
+
+ROUTH = "routh-hurwitz"
+_S = sympy.Symbol("s")
+SEARCH = "numeric search"
+MAX_ROUTH_ORDER = 12
+_GRID_DECADES = 8
+_GRID_POINTS_PER_DECADE = 12
+_BISECTIONS = 80
+_VERIFY_OFFSET = 1e-4
+"""Verification points lie this far inside and outside a limit, relative to its scale."""
+
+
+@dataclass
+class StabilityLimit:
+    parameter: str
+    nominal: float
+    method: str
+    intervals: list[tuple[float, float]]
+    """Open intervals of the parameter where every pole has a negative real part."""
+    conditions: list[str] = field(default_factory=list)
+    """The Routh conditions (first column > 0), as inequalities in the parameter."""
+    characteristic_polynomial: str | None = None
+    verified: bool = False
+    searched: tuple[float, float] | None = None
+    """For the numeric search: the range searched (limits at its ends are not limits)."""
+
+    @property
+    def nominal_interval(self) -> tuple[float, float] | None:
+        for low, high in self.intervals:
+            if low < self.nominal < high:
+                return low, high
+        return None
+
+
+def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str) -> StabilityLimit:
+    """Where the loop linearised at `equilibrium` is stable, as `name` varies."""
+    flat_name = resolve_parameter(loop.ode, name, free_only=True)
+    parameter = symbol(flat_name)
+    nominal = loop.values[parameter]
+    general = jacobians(loop)["A"]
+    if general.shape[0] == 0:
+        raise DyncoError("the model has no states, so no stability limit", loop.ode.loc)
+    moving = equilibrium.exact is None and general.free_symbols & (
+        set(loop.states) | set(loop.inputs) | {TIME})
+    if not moving and general.shape[0] <= MAX_ROUTH_ORDER:
+        result = _routh(loop, equilibrium, general, parameter, nominal)
+        if result is not None:
+            return result
+    return _search(loop, equilibrium, parameter, nominal, moving)
+
+
+def _matrix_at(loop: ClosedLoop, equilibrium: Equilibrium, general: sympy.Matrix,
+               parameter: sympy.Symbol) -> sympy.Matrix:
+    """A with everything but `parameter` replaced by exact numbers."""
+    numbers = {s: sympy.Rational(repr(v)) for s, v in equilibrium.substitution(loop).items()
+               if s != parameter}
+    if equilibrium.exact is not None:
+        numbers.update({s: exact(v).xreplace(numbers)
+                        for s, v in zip(loop.states, equilibrium.exact)})
+    return exact(general.xreplace(numbers))
+
+
+def _routh(loop: ClosedLoop, equilibrium: Equilibrium, general: sympy.Matrix,
+           parameter: sympy.Symbol, nominal: float) -> StabilityLimit | None:
+    matrix = _matrix_at(loop, equilibrium, general, parameter)
+    s = sympy.Dummy("s")
+    polynomial = matrix.charpoly(s)
+    coefficients = [sympy.cancel(c) for c in polynomial.all_coeffs()]
+    if not all(c.is_rational_function(parameter) for c in coefficients):
+        return None
+    column = routh_column(coefficients)
+    if column is None:
+        return None
+    entries = [e for e in column if e.has(parameter)]
+    constants_ok = all(float(e) > 0 for e in column if not e.has(parameter))
+    intervals = _sign_intervals(entries, parameter) if constants_ok else []
+    stable_at = _eigen_test(loop, equilibrium, parameter, moving=False)
+    result = StabilityLimit(
+        parameter.name, nominal, ROUTH, intervals,
+        conditions=[_condition_text(e, parameter) for e in entries],
+        characteristic_polynomial=_poly_text(polynomial.as_expr(_S), _S))
+    result.verified = _verify(result, stable_at)
+    return result
+
+
+def routh_column(coefficients: list[sympy.Expr]) -> list[sympy.Expr] | None:
+    """The first column of the Routh array (leading coefficient first); None if degenerate."""
+    rows = [coefficients[0::2], coefficients[1::2]]
+    width = len(rows[0])
+    rows = [row + [sympy.Integer(0)] * (width - len(row)) for row in rows]
+    while len(rows) < len(coefficients):
+        upper, lower = rows[-2], rows[-1]
+        if lower[0] == 0:
+            return None
+        rows.append([sympy.cancel((lower[0] * upper[k + 1] - upper[0] * lower[k + 1]) / lower[0])
+                     for k in range(width - 1)] + [sympy.Integer(0)])
+    return [row[0] for row in rows]
+
+
+def _sign_intervals(entries: list[sympy.Expr], parameter: sympy.Symbol
+                    ) -> list[tuple[float, float]]:
+    """Where every entry is positive: test each interval between the real roots."""
+    roots: set[float] = set()
+    for entry in entries:
+        for part in sympy.fraction(sympy.cancel(entry)):
+            if part.has(parameter):
+                roots.update(float(r) for r in sympy.Poly(part, parameter).real_roots())
+    points = sorted(roots)
+    edges = [-math.inf, *points, math.inf]
+    pieces = list(zip(edges, edges[1:]))
+    return _merge([(a, b) for a, b in pieces
+                   if all(float(e.subs(parameter, _inside(a, b))) > 0 for e in entries)])
+
+
+def _inside(low: float, high: float) -> float:
+    if math.isinf(low) and math.isinf(high):
+        return 0.0
+    if math.isinf(low):
+        return high - max(1.0, abs(high))
+    if math.isinf(high):
+        return low + max(1.0, abs(low))
+    return (low + high) / 2
+
+
+def _merge(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """Join intervals that meet at a point (a root of even multiplicity)."""
+    merged: list[tuple[float, float]] = []
+    for low, high in intervals:
+        if merged and merged[-1][1] == low:
+            merged[-1] = (merged[-1][0], high)
+        else:
+            merged.append((low, high))
+    return merged
+
+
+def _eigen_test(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Symbol,
+                moving: bool) -> Callable[[float], bool]:
+    """stable(value): all eigenvalues of A in the left half-plane at that parameter value."""
+    general = jacobians(loop)["A"]
+    args = [*loop.states, *loop.inputs, *loop.values.keys(), TIME]
+    dummies = sympy.symbols(f"a0:{len(args)}")
+    evaluate = sympy.lambdify([dummies], general.xreplace(dict(zip(args, dummies))).tolist(),
+                              "numpy")
+    states = list(equilibrium.states)
+
+    def stable(value: float) -> bool:
+        nonlocal states
+        values = dict(equilibrium.values)
+        values[parameter] = value
+        if moving:
+            moved = dataclasses.replace(loop, values=values)
+            states = find_equilibrium(moved, equilibrium.name, equilibrium.time).states
+        point = {**dict(zip(loop.states, states)), **values, TIME: equilibrium.time}
+        matrix = np.array(evaluate([point.get(a, 0.0) for a in args]), dtype=float)
+        return bool(np.all(np.isfinite(matrix)) and np.max(np.linalg.eigvals(matrix).real) < 0)
+    return stable
+
+
+def _verify(result: StabilityLimit, stable: Callable[[float], bool]) -> bool:
+    """Inside every interval stable, just outside every finite end unstable."""
+    scale = abs(result.nominal) or 1.0
+    for low, high in result.intervals:
+        if not stable(_inside(low, high)):
+            return False
+        for end, outward in ((low, -1), (high, 1)):
+            if math.isinf(end) or (result.searched and end in result.searched):
+                continue
+            step = _VERIFY_OFFSET * max(abs(end), scale)
+            if stable(end + outward * step) or not stable(end - outward * step):
+                return False
+    return True
+
+
+def _search(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Symbol,
+            nominal: float, moving: bool) -> StabilityLimit:
+    stable = _eigen_test(loop, equilibrium, parameter, bool(moving))
+    scale = abs(nominal) if nominal else 1.0
+    magnitudes = scale * np.logspace(-_GRID_DECADES, _GRID_DECADES,
+                                     2 * _GRID_DECADES * _GRID_POINTS_PER_DECADE + 1)
+    grid = sorted({*(-magnitudes), 0.0, *magnitudes, nominal})
+    status = [_safe(stable, g) for g in grid]
+    intervals = []
+    start = None
+    for i, ok in enumerate(status):
+        if ok and start is None:
+            start = grid[0] if i == 0 else _bisect(stable, grid[i - 1], grid[i])
+        if not ok and start is not None:
+            intervals.append((start, _bisect(stable, grid[i - 1], grid[i])))
+            start = None
+    if start is not None:
+        intervals.append((start, grid[-1]))
+    snap = lambda v: 0.0 if abs(v) < 1e-12 * scale else float(v)  # noqa: E731
+    intervals = [(snap(low), snap(high)) for low, high in intervals]
+    result = StabilityLimit(parameter.name, nominal, SEARCH, intervals,
+                            searched=(float(grid[0]), float(grid[-1])))
+    result.verified = _verify(result, lambda v: _safe(stable, v))
+    return result
+
+
+def _safe(stable: Callable[[float], bool], value: float) -> bool:
+    try:
+        return stable(value)
+    except DyncoError:  # no equilibrium at this value: not a stable operating point
+        return False
+
+
+def _bisect(stable: Callable[[float], bool], a: float, b: float) -> float:
+    """The boundary between a and b, which differ in stability."""
+    status_a = _safe(stable, a)
+    for _ in range(_BISECTIONS):
+        middle = (a + b) / 2
+        if middle in (a, b):
+            break
+        if _safe(stable, middle) == status_a:
+            a = middle
+        else:
+            b = middle
+    return (a + b) / 2
+
+
+def _condition_text(entry: sympy.Expr, parameter: sympy.Symbol) -> str:
+    numerator, denominator = sympy.fraction(sympy.cancel(entry))
+    if sympy.degree(numerator, parameter) == 1 and not denominator.has(parameter):
+        slope = sympy.Poly(numerator, parameter).coeffs()[0]
+        root = sympy.solve(numerator, parameter)[0]
+        sign = float(slope) * float(denominator)
+        return f"{parameter.name} {'>' if sign > 0 else '<'} {float(root):.6g}"
+    return f"{_poly_text(entry, parameter)} > 0"
+
+
+def _poly_text(expr: sympy.Expr, variable: sympy.Symbol) -> str:
+    return str(sympy.N(sympy.collect(sympy.expand(expr), variable), 6)).replace("**", "^")

@@ -1,0 +1,94 @@
+"""The closed loop as the analyses see it: x' = f(x, u, t; p) in free parameters only."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from dynco.compiler.structure import OdeSystem
+from dynco.dsl.expr import symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+
+
+@dataclass
+class ClosedLoop:
+    """Explicit right-hand sides and outputs, every dependent parameter substituted."""
+
+    ode: OdeSystem
+    states: list[sympy.Symbol]
+    rhs: list[sympy.Expr]
+    outputs: list[tuple[str, sympy.Expr]]
+    parameters: list[sympy.Symbol]
+    """Free parameters that are not inputs, in declaration order."""
+    inputs: list[sympy.Symbol]
+    """Unconnected inputs (FlatParameter.is_input)."""
+    values: dict[sympy.Symbol, float]
+    """Numeric values of the free parameters and the inputs, overrides applied."""
+    parameter_definitions: dict[sympy.Symbol, sympy.Expr]
+    signals: dict[sympy.Symbol, sympy.Expr]
+    """Every assigned symbol (variables, derivatives) as an expression of states and time."""
+
+    def numeric(self, expr: sympy.Expr) -> sympy.Expr:
+        """`expr` with every parameter and input replaced by its value."""
+        return expr.xreplace({s: sympy.Float(v, 17) for s, v in self.values.items()})
+
+    def in_free_parameters(self, expr: sympy.Expr) -> sympy.Expr:
+        """`expr` of signals and parameters rewritten in states, time and free parameters."""
+        return exact(expr.xreplace(self.signals).xreplace(self.parameter_definitions))
+
+    def start(self) -> list[sympy.Expr]:
+        return [self.in_free_parameters(s.start) for s in self.ode.states]
+
+
+def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> ClosedLoop:
+    """Build the ClosedLoop of `ode`; `overrides` set free parameters or inputs by name."""
+    definitions: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in ode.parameters:
+        if not par.free:
+            definitions[symbol(par.name)] = par.value.xreplace(definitions)
+    signals: dict[sympy.Symbol, sympy.Expr] = {}
+    for sym, expr in ode.assignments:
+        signals[sym] = expr.xreplace(signals)
+    free = [p for p in ode.parameters if p.free]
+    values = {symbol(p.name): float(p.value) for p in free}
+    for name, value in (overrides or {}).items():
+        values[symbol(resolve_parameter(ode, name, free_only=True))] = float(value)
+    loop = ClosedLoop(
+        ode=ode, states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
+        parameters=[symbol(p.name) for p in free if not p.is_input],
+        inputs=[symbol(p.name) for p in free if p.is_input], values=values,
+        parameter_definitions=definitions, signals=signals)
+    loop.rhs = [loop.in_free_parameters(signals[d]) for d in ode.derivatives]
+    columns = dict(ode.columns)
+    loop.outputs = [(name, loop.in_free_parameters(columns[name])) for name in ode.outputs]
+    return loop
+
+
+def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str:
+    """The flattened name `name` means: itself, or the one parameter it ends (`P` -> `ctrl.P`)."""
+    candidates = [p for p in ode.parameters if p.free or not free_only]
+    names = [p.name for p in candidates]
+    if name in names:
+        return name
+    matches = [n for n in names if n.rsplit(".", 1)[-1] == name]
+    if len(matches) == 1:
+        return matches[0]
+    loc = SourceLoc(ode.sources[0]) if ode.sources else ode.loc
+    if matches:
+        raise DyncoError(f"parameter name {name!r} is ambiguous: {', '.join(matches)}", loc,
+                         "use the flattened name")
+    computed = [p.name for p in ode.parameters if not p.free and
+                p.name.rsplit(".", 1)[-1] == name.rsplit(".", 1)[-1]]
+    if computed:
+        raise DyncoError(f"parameter {computed[0]} is computed from other parameters and "
+                         "cannot be set", loc, "set the parameters it is computed from")
+    raise DyncoError(f"the model has no parameter {name!r}", loc,
+                     "parameters: " + ", ".join(names))
+
+
+def exact(expr: sympy.Expr) -> sympy.Expr:
+    """Decimal literals as exact rationals, so that symbolic cancellation is exact."""
+    floats = expr.atoms(sympy.Float)
+    if not floats:
+        return expr
+    return expr.xreplace({f: sympy.Rational(repr(float(f))) for f in floats})

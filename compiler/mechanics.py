@@ -1,0 +1,514 @@
+"""mechanics: the multibody section of a FlatModel -> equations, by Jourdain's principle.
+
+For every frame, in tree order and in the frame's own components (Rill 1997, eqs 11-19):
+angular velocity omega, origin velocity v, their partial derivatives with respect to the
+generalized speeds z, and the remaining accelerations (the parts without z'). Bodies
+then contribute (eqs 26-27)
+
+    M_pq += m vc_p . vc_q + w_p . Theta w_q
+    Q_p  += vc_p . (F - m a_R) + w_p . (T - Theta alpha_R - omega x Theta omega)
+
+Every intermediate vector is a named variable defined from its parent's, so expressions
+stay small and shared instead of being expanded. M z' = Q and the kinematics K(y) y' = z
+of non-trivial speeds leave as LinearSystems, solved numerically in the generated C.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy
+
+from dynco.compiler.flatten import FlatEquation, FlatModel, FlatVariable
+from dynco.compiler.linear_system import CHOLESKY, LU, LinearSystem
+from dynco.dsl import multibody_ir as mb
+from dynco.dsl.expr import TIME, der, symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+
+Vec = tuple[sympy.Expr, sympy.Expr, sympy.Expr]
+Mat = tuple[Vec, Vec, Vec]
+ZERO = sympy.Integer(0)
+ZERO_VEC: Vec = (ZERO, ZERO, ZERO)
+IDENTITY: Mat = ((sympy.Integer(1), ZERO, ZERO), (ZERO, sympy.Integer(1), ZERO),
+                 (ZERO, ZERO, sympy.Integer(1)))
+SINGULAR_CONDITION = 1e12
+PREFIX = "dy_mb."
+
+
+def equations_of_motion(flat: FlatModel) -> FlatModel:
+    """Replace `flat.multibody` by kinematic equations, variables and linear systems."""
+    system = flat.multibody
+    if system is None:
+        return flat
+    values = numeric_values(flat)
+    _check_mass_properties(system, values)
+    builder = _Jourdain(flat, system)
+    builder.assemble()
+    measures = builder.measures()
+    out = dataclasses.replace(flat, multibody=None,
+                              variables={**flat.variables, **builder.variables},
+                              equations=flat.equations + builder.kinematic_equations(),
+                              linear_systems=flat.linear_systems + builder.linear_systems())
+    for name, expr in measures.items():
+        out.variables[name] = dataclasses.replace(out.variables[name], expr=expr)
+    _check_kinematics_regular(builder, values)
+    return out
+
+
+# -- small vector algebra on tuples of sympy expressions ---------------------------
+def add(*vectors: Vec) -> Vec:
+    return tuple(sympy.Add(*components) for components in zip(*vectors))  # type: ignore
+
+
+def scale(factor: sympy.Expr, v: Vec) -> Vec:
+    return (factor * v[0], factor * v[1], factor * v[2])
+
+
+def dot(a: Vec, b: Vec) -> sympy.Expr:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a: Vec, b: Vec) -> Vec:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def mat_vec(m: Mat, v: Vec) -> Vec:
+    return (dot(m[0], v), dot(m[1], v), dot(m[2], v))
+
+
+def transpose(m: Mat) -> Mat:
+    return ((m[0][0], m[1][0], m[2][0]), (m[0][1], m[1][1], m[2][1]),
+            (m[0][2], m[1][2], m[2][2]))
+
+
+def mat_mat(a: Mat, b: Mat) -> Mat:
+    bt = transpose(b)
+    return tuple(tuple(dot(row, col) for col in bt) for row in a)  # type: ignore
+
+
+def elementary_rotation(axis: int, angle: sympy.Expr) -> Mat:
+    """The matrix taking components in the rotated frame to the original frame."""
+    c, s = sympy.cos(angle), sympy.sin(angle)
+    one = sympy.Integer(1)
+    if axis == 0:
+        return ((one, ZERO, ZERO), (ZERO, c, -s), (ZERO, s, c))
+    if axis == 1:
+        return ((c, ZERO, s), (ZERO, one, ZERO), (-s, ZERO, c))
+    return ((c, -s, ZERO), (s, c, ZERO), (ZERO, ZERO, one))
+
+
+@dataclass
+class _Motion:
+    """Kinematics of a frame, all vectors in the frame's own components."""
+
+    rotation: Mat
+    """From the parent: components in this frame -> components in the parent."""
+    omega: Vec
+    velocity: Vec
+    omega_partials: dict[int, Vec]
+    velocity_partials: dict[int, Vec]
+    """d omega / d z_p and d velocity / d z_p for the speeds p they depend on."""
+    alpha_rest: Vec
+    accel_rest: Vec
+    """Angular and linear acceleration of the origin without the z' terms."""
+    orientation: Mat | None = None
+    position: Vec | None = None
+    """World orientation A_0F and world position of the origin, made when needed."""
+
+
+@dataclass
+class _BodyTerms:
+    frame: str
+    cg_partials: dict[int, Vec] = field(default_factory=dict)
+
+
+class _Jourdain:
+    def __init__(self, flat: FlatModel, system: mb.MultibodyIR) -> None:
+        self.flat = flat
+        self.system = system
+        self.variables: dict[str, FlatVariable] = {}
+        self.speeds = list(system.speeds)
+        self.speed_symbols = [symbol(s) for s in self.speeds]
+        trivial = {s.rate_of: symbol(n) for n, s in system.speeds.items() if s.rate_of}
+        self.nontrivial = [c for c in system.coordinates if c not in trivial]
+        self.placeholders = {c: sympy.Dummy(f"rate_{c}", real=True) for c in self.nontrivial}
+        self.rates = {symbol(c): trivial.get(c, self.placeholders.get(c))
+                      for c in system.coordinates}
+        self.motions: dict[str, _Motion] = {mb.WORLD: _Motion(
+            IDENTITY, ZERO_VEC, ZERO_VEC, {}, {}, ZERO_VEC, ZERO_VEC, IDENTITY, ZERO_VEC)}
+        self.kinematic_rows: list[tuple[mb.Speed, sympy.Expr]] = []
+        self.mass: dict[tuple[int, int], sympy.Expr] = {}
+        self.forces: list[sympy.Expr] = [ZERO] * len(self.speeds)
+
+    # -- named intermediate quantities ---------------------------------------------
+    def define(self, name: str, expr: sympy.Expr) -> sympy.Expr:
+        """A variable for `expr`, unless it is a number or a single name already."""
+        if expr.is_Atom or (-expr).is_Atom:
+            return expr
+        full = PREFIX + name
+        self.variables[full] = FlatVariable(full, expr, None, "", self.system.loc, alias=True)
+        return symbol(full)
+
+    def define_vec(self, name: str, v: Vec) -> Vec:
+        return tuple(self.define(f"{name}_{axis}", e) for e, axis in zip(v, mb.AXES))  # type: ignore
+
+    def define_mat(self, name: str, m: Mat) -> Mat:
+        return tuple(tuple(self.define(f"{name}_{i}{j}", e) for j, e in enumerate(row))
+                     for i, row in enumerate(m))  # type: ignore
+
+    # -- time derivatives of local expressions ----------------------------------------
+    def rate(self, expr: sympy.Expr) -> sympy.Expr:
+        """d/dt of an expression of coordinates, speeds and time, without the z' terms."""
+        total = sympy.diff(expr, TIME)
+        for coord in expr.free_symbols & self.rates.keys():
+            total += sympy.diff(expr, coord) * self.rates[coord]
+        return total
+
+    def rate_vec(self, v: Vec) -> Vec:
+        return (self.rate(v[0]), self.rate(v[1]), self.rate(v[2]))
+
+    def partials(self, v: Vec) -> dict[int, Vec]:
+        used = set().union(*(e.free_symbols for e in v))
+        return {p: tuple(sympy.diff(e, z) for e in v)  # type: ignore
+                for p, z in enumerate(self.speed_symbols) if z in used}
+
+    # -- frames --------------------------------------------------------------------
+    def motion(self, name: str) -> _Motion:
+        if name not in self.motions:
+            self.motions[name] = self.frame_motion(self.system.frames[name])
+        return self.motions[name]
+
+    def frame_motion(self, frame: mb.Frame) -> _Motion:
+        parent = self.motion(frame.parent)
+        rotation = IDENTITY
+        relative_omega = ZERO_VEC
+        for step in reversed(frame.rotations):
+            # omega_rel in this frame's components: each angle rate about its own axis,
+            # carried through the rotations that follow it
+            tail = rotation
+            axis_in_frame = (tail[step.axis][0], tail[step.axis][1], tail[step.axis][2])
+            relative_omega = add(relative_omega, scale(self.rate(step.angle), axis_in_frame))
+            rotation = mat_mat(elementary_rotation(step.axis, step.angle), rotation)
+        rotation = self.define_mat(f"{frame.name}.R", rotation)
+        offset = frame.translation
+        offset_rate = self.rate_vec(offset)
+        speeds_here = [s for s in self.system.speeds.values() if s.frame == frame.name]
+        if speeds_here:
+            return self.speed_frame_motion(frame, rotation, relative_omega, offset_rate,
+                                           speeds_here)
+        self.require_trivial(frame, relative_omega + offset_rate)
+        back = transpose(rotation)
+        n = frame.name
+        parent_omega = self.define_vec(f"{n}.wP", mat_vec(back, parent.omega))
+        omega = self.define_vec(f"{n}.w", add(parent_omega, relative_omega))
+        relative_partials = self.partials(relative_omega)
+        omega_partials = {
+            p: self.define_vec(f"{n}.dw{p}", add(mat_vec(back, parent.omega_partials.get(p, ZERO_VEC)),
+                                                  relative_partials.get(p, ZERO_VEC)))
+            for p in parent.omega_partials.keys() | relative_partials.keys()}
+        alpha_rest = self.define_vec(f"{n}.aR", add(
+            mat_vec(back, parent.alpha_rest), cross(parent_omega, relative_omega),
+            self.rate_vec(relative_omega)))
+        velocity = self.define_vec(f"{n}.v", mat_vec(back, add(
+            parent.velocity, cross(parent.omega, offset), offset_rate)))
+        offset_partials = self.partials(offset_rate)
+        velocity_partials = {
+            p: self.define_vec(f"{n}.dv{p}", mat_vec(back, add(
+                parent.velocity_partials.get(p, ZERO_VEC),
+                cross(parent.omega_partials.get(p, ZERO_VEC), offset),
+                offset_partials.get(p, ZERO_VEC))))
+            for p in parent.velocity_partials.keys() | parent.omega_partials.keys()
+            | offset_partials.keys()}
+        accel_rest = self.define_vec(f"{n}.accR", mat_vec(back, add(
+            parent.accel_rest, cross(parent.alpha_rest, offset),
+            cross(parent.omega, cross(parent.omega, offset)),
+            scale(sympy.Integer(2), cross(parent.omega, offset_rate)),
+            self.rate_vec(offset_rate))))
+        return _Motion(rotation, omega, velocity, omega_partials, velocity_partials,
+                       alpha_rest, accel_rest)
+
+    def require_trivial(self, frame: mb.Frame, rates: tuple[sympy.Expr, ...]) -> None:
+        placeholders = set(self.placeholders.values())
+        for expr in rates:
+            for dummy in expr.free_symbols & placeholders:
+                coord = next(c for c, d in self.placeholders.items() if d == dummy)
+                raise DyncoError(
+                    f"frame {frame.name} moves with coordinate {coord}, which has no trivial "
+                    "speed", frame.loc,
+                    f"give {coord} a speed `{{rate_of: {coord}}}`, or use it only in the "
+                    "geometry of a frame whose body-fixed velocities are speeds")
+
+    def speed_frame_motion(self, frame: mb.Frame, rotation: Mat, relative_omega: Vec,
+                           offset_rate: Vec, speeds: list[mb.Speed]) -> _Motion:
+        """A frame whose velocity components are speeds: v = z_v, omega = z_w exactly."""
+        if frame.parent != mb.WORLD:
+            raise DyncoError(f"frame {frame.name} defines speeds but its parent is "
+                             f"{frame.parent}", frame.loc,
+                             "body-fixed speeds are defined for frames relative to `world`")
+        natural = {False: mat_vec(transpose(rotation), offset_rate), True: relative_omega}
+        chosen = {(s.angular, s.axis): s for s in speeds}
+        vectors: dict[bool, list[sympy.Expr]] = {False: [], True: []}
+        partials: dict[bool, dict[int, Vec]] = {False: {}, True: {}}
+        for angular in (False, True):
+            for axis in range(3):
+                speed = chosen.get((angular, axis))
+                component = natural[angular][axis]
+                if speed is None:
+                    self.require_zero(frame, angular, axis, component)
+                    vectors[angular].append(ZERO)
+                    continue
+                self.kinematic_rows.append((speed, component))
+                vectors[angular].append(symbol(speed.name))
+                unit = [ZERO, ZERO, ZERO]
+                unit[axis] = sympy.Integer(1)
+                partials[angular][self.speeds.index(speed.name)] = tuple(unit)  # type: ignore
+        omega, velocity = tuple(vectors[True]), tuple(vectors[False])
+        accel_rest = self.define_vec(f"{frame.name}.accR", cross(omega, velocity))  # type: ignore
+        return _Motion(rotation, omega, velocity, partials[True], partials[False],  # type: ignore
+                       ZERO_VEC, accel_rest)
+
+    def require_zero(self, frame: mb.Frame, angular: bool, axis: int,
+                     component: sympy.Expr) -> None:
+        if sympy.simplify(component) != 0:
+            kind = "angular_velocity" if angular else "velocity"
+            raise DyncoError(
+                f"the {kind} of frame {frame.name} along {mb.AXES[axis]} is not a speed but "
+                "is not zero either", frame.loc,
+                f"declare a speed `{{frame: {frame.name}, {kind}: {mb.AXES[axis]}}}`")
+
+    def orientation(self, name: str) -> Mat:
+        motion = self.motion(name)
+        if motion.orientation is None:
+            parent = self.system.frames[name].parent
+            motion.orientation = self.define_mat(
+                f"{name}.A0", mat_mat(self.orientation(parent), motion.rotation))
+        return motion.orientation
+
+    def position(self, name: str) -> Vec:
+        motion = self.motion(name)
+        if motion.position is None:
+            frame = self.system.frames[name]
+            motion.position = self.define_vec(f"{name}.r0", add(
+                self.position(frame.parent),
+                mat_vec(self.orientation(frame.parent), frame.translation)))
+        return motion.position
+
+    def resolve(self, v: Vec, given_in: str, wanted_in: str) -> Vec:
+        if given_in == wanted_in:
+            return v
+        world = v if given_in == mb.WORLD else mat_vec(self.orientation(given_in), v)
+        if wanted_in == mb.WORLD:
+            return world
+        return mat_vec(transpose(self.orientation(wanted_in)), world)
+
+    # -- Jourdain -----------------------------------------------------------------
+    def assemble(self) -> None:
+        for body in self.system.bodies.values():
+            self.add_body(body)
+        for force in self.system.forces:
+            self.add_force(force)
+        for spring in self.system.springs:
+            self.add_spring(spring)
+
+    def point_partials(self, frame: str, point: Vec) -> dict[int, Vec]:
+        motion = self.motion(frame)
+        return {p: add(motion.velocity_partials.get(p, ZERO_VEC),
+                       cross(motion.omega_partials.get(p, ZERO_VEC), point))
+                for p in motion.velocity_partials.keys() | motion.omega_partials.keys()}
+
+    def add_body(self, body: mb.Body) -> None:
+        motion = self.motion(body.frame)
+        name = f"{body.frame}.{body.name}"
+        cg_partials = {p: self.define_vec(f"{name}.dvc{p}", v)
+                       for p, v in self.point_partials(body.frame, body.cg).items()}
+        inertia_omega = {p: self.define_vec(f"{name}.Iw{p}", mat_vec(body.inertia, w))
+                         for p, w in motion.omega_partials.items()}
+        for p in cg_partials.keys() | motion.omega_partials.keys():
+            for q in cg_partials.keys() | motion.omega_partials.keys():
+                if q > p:
+                    continue
+                term = body.mass * dot(cg_partials.get(p, ZERO_VEC), cg_partials.get(q, ZERO_VEC))
+                term += dot(motion.omega_partials.get(p, ZERO_VEC), inertia_omega.get(q, ZERO_VEC))
+                self.mass[p, q] = self.mass.get((p, q), ZERO) + term
+        omega = motion.omega
+        cg_accel = add(motion.accel_rest, cross(motion.alpha_rest, body.cg),
+                       cross(omega, cross(omega, body.cg)))
+        applied = ZERO_VEC
+        if self.system.gravity is not None:
+            applied = scale(body.mass, self.resolve(self.system.gravity, mb.WORLD, body.frame))
+        linear = self.define_vec(f"{name}.F", add(applied, scale(-body.mass, cg_accel)))
+        angular = self.define_vec(f"{name}.T", scale(-1, add(
+            mat_vec(body.inertia, motion.alpha_rest), cross(omega, mat_vec(body.inertia, omega)))))
+        self.add_generalized(cg_partials, motion.omega_partials, linear, angular)
+
+    def add_generalized(self, point_partials: dict[int, Vec], omega_partials: dict[int, Vec],
+                        force: Vec, torque: Vec) -> None:
+        for p in point_partials.keys() | omega_partials.keys():
+            self.forces[p] += (dot(point_partials.get(p, ZERO_VEC), force)
+                               + dot(omega_partials.get(p, ZERO_VEC), torque))
+
+    def add_load(self, frame: str, point: Vec, force: Vec, torque: Vec) -> None:
+        """Force and torque (frame components) at `point` of `frame`."""
+        if frame == mb.WORLD:
+            return
+        self.add_generalized(self.point_partials(frame, point), self.motion(frame).omega_partials,
+                             force, torque)
+
+    def add_force(self, force: mb.Force) -> None:
+        body = self.system.bodies[force.body]
+        point = body.cg if force.point is None else force.point
+        f = self.resolve(force.force, force.resolved_in, body.frame)
+        t = self.resolve(force.torque, force.resolved_in, body.frame)
+        self.add_load(body.frame, point, f, t)
+        if force.reaction is None or force.reaction == mb.WORLD:
+            return
+        other = self.system.bodies[force.reaction].frame
+        world_point = add(self.position(body.frame),
+                          mat_vec(self.orientation(body.frame), point))
+        other_point = self.resolve(add(world_point, scale(-1, self.position(other))),
+                                   mb.WORLD, other)
+        self.add_load(other, other_point, scale(-1, self.resolve(force.force, force.resolved_in, other)),
+                      scale(-1, self.resolve(force.torque, force.resolved_in, other)))
+
+    def world_point(self, body: str, point: Vec) -> tuple[str, Vec, Vec]:
+        """(frame, world position, world velocity) of a point given in body coordinates."""
+        if body == mb.WORLD:
+            return mb.WORLD, point, ZERO_VEC
+        frame = self.system.bodies[body].frame
+        motion = self.motion(frame)
+        position = add(self.position(frame), mat_vec(self.orientation(frame), point))
+        velocity = mat_vec(self.orientation(frame),
+                           add(motion.velocity, cross(motion.omega, point)))
+        return frame, position, velocity
+
+    def add_spring(self, spring: mb.SpringDamper) -> None:
+        index = self.system.springs.index(spring)
+        frame_a, pos_a, vel_a = self.world_point(spring.bodies[0], spring.points[0])
+        frame_b, pos_b, vel_b = self.world_point(spring.bodies[1], spring.points[1])
+        name = f"spring{index}"
+        gap = self.define_vec(f"{name}.d", add(pos_b, scale(-1, pos_a)))
+        length = self.define(f"{name}.l", sympy.sqrt(dot(gap, gap)))
+        direction = self.define_vec(f"{name}.e", scale(1 / length, gap))
+        length_rate = self.define(f"{name}.ldot", dot(direction, add(vel_b, scale(-1, vel_a))))
+        tension = self.define(f"{name}.T", spring.stiffness * (length - spring.length)
+                              + spring.damping * length_rate)
+        pull = scale(tension, direction)
+        for frame, point, sign in ((frame_a, spring.points[0], 1), (frame_b, spring.points[1], -1)):
+            self.add_load(frame, point, self.resolve(scale(sign, pull), mb.WORLD, frame), ZERO_VEC)
+
+    # -- results --------------------------------------------------------------------
+    def measures(self) -> dict[str, sympy.Expr]:
+        out = {}
+        for name, measure in self.system.measures.items():
+            motion = self.motion(measure.frame)
+            if measure.quantity == "angular_velocity":
+                vector = self.resolve(motion.omega, measure.frame, measure.resolved_in)
+            elif measure.quantity == "velocity":
+                local = add(motion.velocity, cross(motion.omega, measure.point))
+                vector = self.resolve(local, measure.frame, measure.resolved_in)
+            else:
+                world = add(self.position(measure.frame),
+                            mat_vec(self.orientation(measure.frame), measure.point))
+                vector = self.resolve(world, mb.WORLD, measure.resolved_in)
+            out[name] = vector[measure.axis]
+        return out
+
+    def kinematic_equations(self) -> list[FlatEquation]:
+        return [FlatEquation(der(symbol(s.rate_of)), symbol(name), f"der({s.rate_of}) = {name}",
+                             s.loc)
+                for name, s in self.system.speeds.items() if s.rate_of is not None]
+
+    def kinematics_system(self) -> LinearSystem | None:
+        """K(y) y' = z for the coordinates whose speeds are body-fixed velocities."""
+        if not self.nontrivial and not self.kinematic_rows:
+            return None
+        if len(self.kinematic_rows) != len(self.nontrivial):
+            raise DyncoError(
+                f"{len(self.nontrivial)} coordinates without a trivial speed "
+                f"({', '.join(self.nontrivial)}) but {len(self.kinematic_rows)} body-fixed "
+                "speeds", self.system.loc,
+                "every coordinate needs a speed: `{rate_of: q}`, or one body-fixed "
+                "velocity component per coordinate of a floating frame")
+        placeholders = [self.placeholders[c] for c in self.nontrivial]
+        matrix: dict[tuple[int, int], sympy.Expr] = {}
+        rhs = []
+        zero_rates = {d: ZERO for d in placeholders}
+        for row, (speed, component) in enumerate(self.kinematic_rows):
+            for col, dummy in enumerate(placeholders):
+                entry = sympy.diff(component, dummy)
+                if entry != 0:
+                    matrix[row, col] = entry
+            rhs.append(symbol(speed.name) - component.xreplace(zero_rates))
+        return LinearSystem(list(self.nontrivial), matrix, rhs, LU,
+                            "the kinematics K(y) y' = z", self.system.loc)
+
+    def mass_system(self) -> LinearSystem:
+        return LinearSystem(list(self.speeds), {k: v for k, v in self.mass.items() if v != 0},
+                            self.forces, CHOLESKY, "the mass matrix M(y) z' = Q",
+                            self.system.loc)
+
+    def linear_systems(self) -> list[LinearSystem]:
+        kinematics = self.kinematics_system()
+        dynamics = [self.mass_system()] if self.speeds else []
+        return ([kinematics] if kinematics else []) + dynamics
+
+
+# -- numeric checks at the start point ------------------------------------------------
+def numeric_values(flat: FlatModel) -> dict[sympy.Symbol, float]:
+    """Parameter values and state starts at the defaults, by substitution."""
+    values: dict[sympy.Symbol, sympy.Expr] = {symbol(n): p.value
+                                              for n, p in flat.parameters.items()}
+    values.update({symbol(n): s.start for n, s in flat.states.items()})
+    for _ in range(len(values) + 1):
+        pending = {k: v for k, v in values.items() if v.free_symbols}
+        if not pending:
+            break
+        values.update({k: v.xreplace(values) for k, v in pending.items()})
+    return {k: float(v) for k, v in values.items() if not v.free_symbols}
+
+
+def _number(expr: sympy.Expr, values: dict[sympy.Symbol, float]) -> float:
+    exact = {k: sympy.Float(v) for k, v in values.items()}
+    return float(expr.xreplace(exact).subs(TIME, 0))
+
+
+def _check_mass_properties(system: mb.MultibodyIR, values: dict[sympy.Symbol, float]) -> None:
+    for name, body in system.bodies.items():
+        mass = _number(body.mass, values)
+        if not mass > 0:
+            raise DyncoError(f"body {name} has mass {mass:g}", body.loc,
+                             "a body's mass must be positive")
+        inertia = np.array([[_number(e, values) for e in row] for row in body.inertia])
+        if not np.allclose(inertia, inertia.T, rtol=1e-12, atol=0):
+            raise DyncoError(f"the inertia tensor of body {name} is not symmetric", body.loc,
+                             "give [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]")
+        smallest = np.linalg.eigvalsh(inertia).min()
+        if not smallest > 0:
+            raise DyncoError(f"the inertia tensor of body {name} is not positive definite "
+                             f"(smallest principal moment {smallest:g})", body.loc,
+                             "principal moments about the cg must all be positive")
+
+
+def _check_kinematics_regular(builder: _Jourdain, values: dict[sympy.Symbol, float]) -> None:
+    system = builder.kinematics_system()
+    if system is None:
+        return
+    defined = {symbol(n): v.expr for n, v in builder.variables.items()}
+    matrix = np.zeros((system.size, system.size))
+    for (row, col), expr in system.matrix.items():
+        for _ in range(len(defined) + 1):
+            if not expr.free_symbols & defined.keys():
+                break
+            expr = expr.xreplace(defined)
+        matrix[row, col] = _number(expr, values)
+    if np.linalg.cond(matrix) > SINGULAR_CONDITION:
+        raise DyncoError(
+            "the speed definitions are singular at the start: K(y) in K(y) y' = z cannot be "
+            f"solved for der({', '.join(system.states)})", _speed_loc(builder.system),
+            "body-fixed angular speeds fail where the rotation sequence is singular "
+            "(e.g. pitch = 90 deg for yaw-pitch-roll); change the start values")
+
+
+def _speed_loc(system: mb.MultibodyIR) -> SourceLoc:
+    return next((s.loc for s in system.speeds.values() if s.frame is not None), system.loc)

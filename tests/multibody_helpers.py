@@ -1,0 +1,33 @@
+"""Shared by the multibody tests: dynco's M(y) and Q(y, z), evaluated numerically."""
+from __future__ import annotations
+
+import numpy as np
+import sympy
+
+from dynco.compiler.linear_system import CHOLESKY
+from dynco.compiler.pipeline import to_ode
+from dynco.dsl.expr import symbol
+
+
+def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """dynco's mass matrix and generalized forces at `state` (parameters at defaults)."""
+    _, ode = to_ode(model_ir)
+    env: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in ode.parameters:
+        env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))
+    env.update({symbol(name): sympy.Float(value) for name, value in state.items()})
+    env[symbol("time")] = sympy.Float(0)
+    for sym, expr in ode.assignments:
+        env[sym] = expr.xreplace(env)
+    system = next(s for _, s in ode.linear_systems if s.method == CHOLESKY)
+    n = system.size
+    mass = np.zeros((n, n))
+    for (row, col), expr in system.matrix.items():
+        mass[row, col] = mass[col, row] = float(expr.xreplace(env))
+    forces = np.array([float(e.xreplace(env)) for e in system.rhs])
+    return mass, forces
+
+
+def close(a: np.ndarray, b: np.ndarray, rtol: float = 1e-12) -> bool:
+    scale = max(np.abs(b).max(), 1e-300)
+    return bool(np.abs(a - b).max() <= rtol * scale)

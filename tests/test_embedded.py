@@ -1,0 +1,258 @@
+"""The embedded target: generated fixed-step loops, their accuracy, cost and stability."""
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from dynco.compiler.api import read_csv
+from dynco.compiler.cli import main
+from dynco.compiler.embedded_target import build_embedded
+from dynco.dsl.source import DyncoError
+
+FORCED_AND_OSCILLATOR = """
+model: Known
+doc: x' = -x + sin t, x(0) = 1; and q'' = -w^2 q, q(0) = 1, p = q'
+parameters:
+  r: {value: 1, unit: 1/s}
+  w: {value: 2, unit: 1/s}
+states:
+  x: {start: 1}
+  q: {start: 1}
+  p: {start: 0, unit: 1/s}
+outputs:
+  xo: x
+equations:
+  - der(x) = r*(-x + sin(r*time))
+  - der(q) = p
+  - der(p) = -w^2*q
+experiment: {stop_time: 2}
+"""
+
+
+def exact_known(t: float) -> dict[str, float]:
+    return {"x": 1.5 * math.exp(-t) + (math.sin(t) - math.cos(t)) / 2,
+            "q": math.cos(2 * t), "p": -2 * math.sin(2 * t)}
+
+
+def run_host(build, *args: str):
+    csv = build.out_dir / "run.csv"
+    subprocess.run([str(build.host), *args, "--output", str(csv)], check=True)
+    return read_csv(csv)
+
+
+def final_error(path, tmp_path, method: str, dt: float, **options) -> float:
+    build = build_embedded(path, tmp_path / f"{method}-{dt}", measure=False, method=method,
+                           dt=dt, **options)
+    result = run_host(build)
+    assert result.time[-1] == pytest.approx(2.0)
+    exact = exact_known(2.0)
+    return max(abs(result[name][-1] - exact[name]) for name in exact)
+
+
+@pytest.mark.parametrize("method, order, options", [
+    ("euler", 1, {}),
+    ("rk4", 4, {}),
+    ("implicit-euler", 1, {}),
+    ("linearly-implicit-euler", 1, {}),
+    ("linearly-implicit-euler", 1, {"implicit": ["x", "p"]}),
+])
+def test_order_of_accuracy(write_model, tmp_path, method, order, options):
+    path = write_model(FORCED_AND_OSCILLATOR)
+    coarse = final_error(path, tmp_path, method, 0.02, **options)
+    fine = final_error(path, tmp_path, method, 0.01, **options)
+    assert math.log2(coarse / fine) == pytest.approx(order, abs=0.15)
+
+
+def test_float_build_agrees_with_double_to_single_precision(write_model, tmp_path):
+    path = write_model(FORCED_AND_OSCILLATOR)
+    results = [run_host(build_embedded(path, tmp_path / real, measure=False, method="rk4",
+                                       dt=0.01, real=real)) for real in ("float", "double")]
+    for name in ("x", "q", "p"):
+        np.testing.assert_allclose(results[0][name], results[1][name], atol=2e-6)
+    source = (tmp_path / "float" / "known.c").read_text()
+    assert "sinf(" in source and not re.search(r"\bsin\(", source)
+
+
+COUNTED = """
+model: Counted
+parameters: {a: 2, b: 3, c: 5}
+states:
+  x: {start: 1}
+  y: {start: 2}
+outputs:
+  z: x*y
+equations:
+  - der(x) = a*x + sin(b*y)
+  - der(y) = sqrt(x)/c - y
+"""
+
+
+def test_cost_report_counts_match_the_equations_and_the_c_text(write_model, tmp_path):
+    build = build_embedded(write_model(COUNTED), tmp_path / "out", method="euler", dt=1e-3)
+    cost = build.cost
+    rhs = next(f for f in cost["functions"] if f["name"] == "rhs")
+    # from the equations: a*x + sin(b*y) and sqrt(x)/c - y
+    assert rhs["operations"] == {"add": 2, "mul": 2, "div": 1, "sin": 1, "sqrt": 1}
+    # explicit Euler, n = 2: one rhs call, x += h*f (n mul, n add), t = tick*dt (1 mul),
+    # and the output x*y
+    assert cost["per_step"] == {"add": 2 + 2, "mul": 2 + 2 + 1 + 1, "div": 1, "sin": 1,
+                                "sqrt": 1}
+    body = re.search(r"static void rhs\(.*?\n}", (build.out_dir / "counted.c").read_text(),
+                     re.S).group()
+    assert len(re.findall(r"\bsin\(", body)) == 1 and len(re.findall(r"\bsqrt\(", body)) == 1
+    assert cost["state_bytes"] > 0 and cost["host_ns_per_step"] > 0
+    text = (build.out_dir / "counted_cost.txt").read_text()
+    assert "host time per step" in text and "state struct" in text
+
+
+STIFF = """
+model: Stiff
+parameters: {k: 1000}
+states:
+  fast: {start: 1}
+  slow: {start: 1}
+equations:
+  - der(fast) = -k*fast + slow
+  - der(slow) = -slow
+"""
+
+
+def test_stability_check_flags_explicit_euler_on_a_stiff_mode(write_model, tmp_path):
+    path = write_model(STIFF)
+    with pytest.raises(DyncoError) as caught:
+        build_embedded(path, tmp_path / "e", measure=False, method="euler", dt=0.01, strict=True)
+    error = caught.value
+    assert "state fast" in error.message and error.loc.line == 4
+    assert "implicit-euler" in error.hint
+    # explicit Euler is stable for real lambda iff h < 2/|lambda|
+    assert "dt < 0.002 s" in error.hint
+    report = build_embedded(path, tmp_path / "e2", measure=False, method="euler", dt=0.01
+                            ).stability
+    assert report.largest_stable_dt == pytest.approx(2 / 1000, rel=1e-6)
+    # RK4's real stability interval ends at -2.785293563...
+    rk4 = build_embedded(path, tmp_path / "r", measure=False, method="rk4", dt=0.01).stability
+    assert rk4.largest_stable_dt == pytest.approx(2.785293563 / 1000, rel=1e-6)
+    implicit = build_embedded(path, tmp_path / "i", measure=False, method="implicit-euler",
+                              dt=0.01, strict=True)
+    assert implicit.stability.stable
+
+
+def test_partitioned_stability_names_the_explicit_stiff_state(write_model, tmp_path):
+    path = write_model(STIFF)
+    ok = build_embedded(path, tmp_path / "a", measure=False, method="linearly-implicit-euler",
+                        dt=0.01, implicit=["fast"], strict=True)
+    assert ok.stability.stable
+    with pytest.raises(DyncoError, match="state fast") as caught:
+        build_embedded(path, tmp_path / "b", measure=False, method="linearly-implicit-euler",
+                       dt=0.01, implicit=["slow"], strict=True)
+    assert "add fast to `implicit:`" in caught.value.hint
+
+
+def test_cli_strict_exits_2(write_model, tmp_path, capsys):
+    path = write_model(STIFF)
+    status = main(["build", str(path), "--target", "embedded", "--method", "euler",
+                   "--dt", "1/100", "--strict", "-o", str(tmp_path / "cli")])
+    assert status == 2
+    assert "unstable" in capsys.readouterr().err
+
+
+DRIVEN = """
+model: Driven
+inputs:
+  u: {value: 1}
+states:
+  x: {start: 0}
+outputs:
+  rate: u
+equations:
+  - der(x) = u
+embedded: {method: euler, dt: 0.1}
+experiment: {stop_time: 1}
+"""
+
+
+def test_host_harness_holds_inputs_from_a_csv(write_model, tmp_path):
+    build = build_embedded(write_model(DRIVEN), tmp_path / "out", measure=False)
+    assert build.options.method == "euler" and build.options.dt == 0.1
+    inputs = tmp_path / "u.csv"
+    inputs.write_text("time,u\n0,2\n0.5,-1\n")
+    result = run_host(build, "--inputs", str(inputs))
+    # x' = u with u = 2 on [0, 0.5) and -1 after: Euler is exact for a held input
+    expected = np.where(result.time <= 0.5, 2 * result.time, 1.0 - (result.time - 0.5))
+    np.testing.assert_allclose(result.x, expected, atol=1e-12)
+    held = run_host(build)
+    np.testing.assert_allclose(held.x, held.time, atol=1e-12)
+
+
+def test_embedded_section_errors_are_located(write_model, tmp_path):
+    bad_key = write_model(DRIVEN.replace("{method: euler, dt: 0.1}", "{method: euler, step: 1}"))
+    with pytest.raises(DyncoError, match="unknown key 'step'"):
+        build_embedded(bad_key, tmp_path / "a", measure=False)
+    bad_state = write_model(DRIVEN.replace("{method: euler, dt: 0.1}",
+                                           "{method: linearly-implicit-euler, dt: 0.1, "
+                                           "implicit: [y]}"), "bad_state.yaml")
+    with pytest.raises(DyncoError, match="'y' in the implicit group") as caught:
+        build_embedded(bad_state, tmp_path / "b", measure=False)
+    assert caught.value.loc.line == 10
+
+
+FORBIDDEN = re.compile(r"^(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts|"
+                       r"fputs|putchar|fputc|fopen|fclose|fwrite|fread|fflush|stdout|stderr|"
+                       r"scanf|sscanf|exit|abort)$")
+
+
+def _compile(compiler: str, flags: list[str], folder) -> list[str]:
+    obj = folder / "object.o"
+    stem = next(folder.glob("*_host.c")).name.removesuffix("_host.c")
+    done = subprocess.run([compiler, "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror",
+                           "-pedantic", *flags, "-c", str(folder / f"{stem}.c"), "-o", str(obj)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0 and not done.stderr, done.stderr
+    nm = "arm-none-eabi-nm" if compiler.startswith("arm") else "nm"
+    listing = subprocess.run([nm, "-u", str(obj)], capture_output=True, text=True, check=True)
+    return [line.split()[-1] for line in listing.stdout.splitlines() if line.strip()]
+
+
+@pytest.mark.parametrize("method", ["rk4", "implicit-euler", "linearly-implicit-euler"])
+@pytest.mark.parametrize("real", ["float", "double"])
+def test_generated_code_compiles_clean_on_host_and_uses_no_heap_or_stdio(
+        write_model, tmp_path, method, real):
+    build = build_embedded(write_model(COUNTED), tmp_path / "out", measure=False,
+                           method=method, dt=1e-3, real=real)
+    symbols = _compile("cc", [], build.out_dir)
+    assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
+
+
+@pytest.mark.skipif(shutil.which("arm-none-eabi-gcc") is None,
+                    reason="arm-none-eabi-gcc is not installed (apt-get install gcc-arm-none-eabi)")
+@pytest.mark.parametrize("real", ["float", "double"])
+def test_generated_code_cross_compiles_for_cortex_m4(write_model, tmp_path, real):
+    build = build_embedded(write_model(COUNTED), tmp_path / "out", measure=False,
+                           method="linearly-implicit-euler", dt=1e-3, real=real)
+    symbols = _compile("arm-none-eabi-gcc", ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+                                             "-mfpu=fpv4-sp-d16"], build.out_dir)
+    assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
+    soft_double = [s for s in symbols if s.startswith("__aeabi_d")]
+    # the M4's FPU is single precision: float code must not fall back to double emulation
+    assert bool(soft_double) == (real == "double"), symbols
+    make = subprocess.run(["make", "-C", str(build.out_dir)], capture_output=True, text=True)
+    assert make.returncode == 0, make.stderr
+
+
+def test_a_squared_denominator_is_printed_in_parentheses(write_model, tmp_path):
+    path = write_model("""
+    model: InverseSquare
+    parameters: {k: 8}
+    states:
+      x: {start: 2}
+    equations:
+      - der(x) = k/x^2
+    """)
+    build = build_embedded(path, tmp_path / "out", measure=False, method="euler", dt=0.1)
+    result = run_host(build, "--steps", "1")
+    assert result.x[-1] == pytest.approx(2 + 0.1 * 8 / 2**2, rel=1e-15)
