@@ -9,6 +9,8 @@ from dynco.compiler.embedded_cli import add_embedded_arguments, build_embedded_c
 from dynco.dsl.source import DyncoError
 
 EXIT_USER_ERROR = 2
+EXIT_CLAIM_FAILED = 1
+"""dynco analyze: a model's claimed Lyapunov certificate is not established."""
 EXIT_INTERNAL_ERROR = 70
 
 
@@ -58,8 +60,31 @@ def _parser() -> argparse.ArgumentParser:
                      help="CSV file (default: <model>.csv beside the current directory)")
     sim.add_argument("--plot", type=Path, metavar="FILE.png")
     sim.set_defaults(run=_simulate)
-    for command in (check, build, sim):
-        command.add_argument("--debug", action="store_true", help=argparse.SUPPRESS)
+
+    analyze = sub.add_parser("analyze", help="operating point, linearisation, stability limits, "
+                             "Lyapunov certificates (docs/analysis.md)")
+    analyze.add_argument("model")
+    analyze.add_argument("--json", action="store_true", help="print the report as JSON")
+    analyze.add_argument("--param", action="append", default=[], metavar="NAME=VALUE")
+    analyze.add_argument("--at", metavar="POINT", help="a named operating point of the model")
+    analyze.add_argument("--time", type=float, help="the frozen time of the linearisation")
+    analyze.add_argument("--linearise", action="store_true",
+                         help="linearise (the default when no other analysis is asked for)")
+    analyze.add_argument("--stability-limit", metavar="PARAM",
+                         help="the range of PARAM over which the linearisation is stable")
+    analyze.add_argument("--lyapunov", action="store_true",
+                         help="check the model's lyapunov section (the default when it has one)")
+    analyze.add_argument("--auto", action="store_true",
+                         help="solve A^T P + P A = -I for a quadratic Lyapunov function")
+    analyze.add_argument("--sample-time", type=float, metavar="T",
+                         help="with --auto: the loop sampled every T s (A_d = exp(A T))")
+    analyze.add_argument("--regressor", action="store_true",
+                         help="write the equations as Y phi in the unknown parameters")
+    analyze.add_argument("--unknown", metavar="P1,P2", help="with --regressor: the unknowns")
+    analyze.set_defaults(run=_analyze)
+    for command in (check, build, sim, analyze):
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                             help=argparse.SUPPRESS)
     return parser
 
 
@@ -113,6 +138,27 @@ def _simulate(args) -> int:
         plot(read_csv(output), args.plot, title=Path(args.model).stem)
         _progress(f"wrote {args.plot}")
     return 0
+
+
+def _analyze(args) -> int:
+    import json
+
+    from dynco.compiler.analysis import AnalysisRequest, analyse
+    from dynco.compiler.analysis.report import to_json, to_text
+    from dynco.compiler.pipeline import to_ode
+    from dynco.dsl.yaml_front import load_model_file
+    _, ode = to_ode(load_model_file(args.model))
+    chosen = args.linearise or args.stability_limit or args.auto or args.regressor or args.lyapunov
+    request = AnalysisRequest(
+        overrides=dict(_param(text) for text in args.param), operating_point=args.at,
+        time=args.time, linearise=args.linearise or not chosen,
+        stability_parameter=args.stability_limit, auto_lyapunov=args.auto,
+        sample_time=args.sample_time,
+        certificate=args.lyapunov or (not chosen and ode.lyapunov is not None),
+        regressor=args.regressor, unknown=args.unknown.split(",") if args.unknown else None)
+    report = analyse(ode, request)
+    print(json.dumps(to_json(report), indent=2) if args.json else to_text(report), end="")
+    return 0 if report.claims_hold else EXIT_CLAIM_FAILED
 
 
 def _param(text: str) -> tuple[str, float]:

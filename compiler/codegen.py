@@ -71,6 +71,9 @@ def generate(model: DerivedModel) -> GeneratedCode:
     names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(model.parameters)})
     if model.program is not None:
         names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
+    discrete_states = model.discrete.states if model.discrete is not None else []
+    names.update({symbol(d.name): f"p[{len(model.parameters) + j}]"
+                  for j, d in enumerate(discrete_states)})
     printer = _Printer(names)
     env = _environment()
     context = dict(
@@ -85,6 +88,12 @@ def generate(model: DerivedModel) -> GeneratedCode:
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
         program=None if model.program is None else _program(printer, model.program),
+        discrete=None if model.discrete is None else dict(
+            offset=len(model.parameters), n=len(discrete_states),
+            base_period=repr(float(model.discrete.base_period)),
+            every=[str(n) for n in model.discrete.every],
+            start_block=_block(printer, model.discrete_start),
+            update_block=_block(printer, model.discrete_update)),
     )
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
              f"{stem}_model.h": env.get_template("model.h.j2").render(context)}

@@ -6,11 +6,12 @@ from typing import TYPE_CHECKING
 
 import sympy
 
+from dynco.compiler.discrete import DiscreteSchedule
 from dynco.compiler.flatten import FlatParameter, FlatState
 from dynco.compiler.structure import OdeSystem
 from dynco.dsl import ir
 from dynco.dsl.expr import symbol
-from dynco.dsl.source import SourceLoc
+from dynco.dsl.source import DyncoError, SourceLoc
 
 if TYPE_CHECKING:
     from dynco.compiler.derive_program import Program
@@ -46,6 +47,12 @@ class DerivedModel:
     program: "Program | None" = None
     """Set when linear systems are solved numerically: rhs and columns then read the
     program's values, and there is no analytic Jacobian (the solver differences)."""
+    discrete: DiscreteSchedule | None = None
+    """Sampled blocks: their states live in p after the parameters (slot len(parameters)+j)."""
+    discrete_start: CodeBlock | None = None
+    """Start values of the discrete states from the parameters (slot j: state j)."""
+    discrete_update: CodeBlock | None = None
+    """Next values of all discrete states from the current t, x, p (slot j: state j)."""
 
 
 def derive(ode: OdeSystem) -> DerivedModel:
@@ -65,7 +72,27 @@ def derive(ode: OdeSystem) -> DerivedModel:
         dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
         rhs=rhs, jacobian=jacobian, columns=columns,
-        experiment=ode.experiment, sources=ode.sources, program=program)
+        experiment=ode.experiment, sources=ode.sources, program=program,
+        **_discrete_blocks(ode, program))
+
+
+def _discrete_blocks(ode: OdeSystem, program) -> dict:
+    """Start and update code of the discrete states, every assignment substituted."""
+    if ode.discrete is None:
+        return {}
+    if program is not None:
+        raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems "
+                         "numerically, which the simulation target cannot combine yet",
+                         ode.discrete.loc, "keep discrete blocks out of multibody models")
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for sym, expr in ode.assignments:
+        values[sym] = expr.xreplace(values)
+    return dict(
+        discrete=ode.discrete,
+        discrete_start=shared_subexpressions(
+            list(enumerate(s.start for s in ode.discrete.states))),
+        discrete_update=shared_subexpressions(
+            [(j, e.xreplace(values)) for j, e in enumerate(ode.discrete.updates)]))
 
 
 def _inlined_blocks(ode: OdeSystem) -> tuple[CodeBlock, CodeBlock, CodeBlock]:

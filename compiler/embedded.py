@@ -105,7 +105,21 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
         raise DyncoError(f"{model.name} solves linear systems numerically at run time, which "
                          "the embedded target does not support yet", model.loc,
                          "build it for the simulation target")
+    if getattr(model, "discrete", None) is not None:
+        _check_sample_steps(model, options)
     return _Generator(model, output_names, options).code()
+
+
+def _check_sample_steps(model: DerivedModel, options: EmbeddedOptions) -> int:
+    """Fixed steps per base sample period; the period must be a multiple of dt."""
+    ratio = model.discrete.base_period / options.dt
+    steps = round(ratio)
+    if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
+        raise DyncoError(f"the base sample period {model.discrete.base_period:g} s of "
+                         f"{model.name} is not an integer multiple of the step dt = "
+                         f"{options.dt:g} s (ratio {ratio:.6g})", model.discrete.loc,
+                         "choose a --dt that divides every discrete period")
+    return steps
 
 
 class _Generator:
@@ -122,6 +136,10 @@ class _Generator:
         names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
         names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(self.params)})
         names.update({symbol(p.name): f"u->{c_identifier(p.name)}" for p in self.inputs})
+        # discrete states live in p after the parameters, as in the simulation target
+        self.discrete = model.discrete.states if model.discrete is not None else []
+        names.update({symbol(d.name): f"p[{len(self.params) + j}]"
+                      for j, d in enumerate(self.discrete)})
         self.printer = _EmbeddedPrinter(names, single=options.real == "float")
         self._check_parameters_independent_of_inputs()
 
@@ -188,6 +206,7 @@ class _Generator:
             pivot_size=self.pivot_size(),
             output_format="%.9g" if opts.real == "float" else "%.17g",
             default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
+            discrete=self._discrete_context(),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -198,9 +217,25 @@ class _Generator:
                      FunctionCost("outputs", 1, outputs["operations"])]
         if jac is not None:
             functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jac["operations"]))
+        if context["discrete"] is not None:  # counted in every step: the worst case
+            functions.append(FunctionCost("discrete_update", 1,
+                                          context["discrete"]["update_block"]["operations"]))
         return EmbeddedCode(self.stem, files, functions, self.method_operations(),
                             input_names=[p.name for p in self.inputs],
                             output_names=list(self.output_names))
+
+    def _discrete_context(self) -> dict | None:
+        """Start and update code of the discrete states, and their schedule in steps."""
+        if not self.discrete:
+            return None
+        offset = len(self.params)
+        return dict(
+            n=len(self.discrete), offset=offset,
+            steps=_check_sample_steps(self.model, self.options),
+            every=[str(n) for n in self.model.discrete.every],
+            names=[c_identifier(d.name) for d in self.discrete],
+            start_block=self.block(self.model.discrete_start, f"p[{offset} + {{slot}}]"),
+            update_block=self.block(self.model.discrete_update, "next[{slot}]"))
 
     def _default(self, value: sympy.Expr) -> str:
         return self.printer._number(float(value)) if not value.free_symbols else "0"

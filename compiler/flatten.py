@@ -63,6 +63,19 @@ class FlatEquation:
 
 
 @dataclass
+class FlatClock:
+    """A discrete block under its dotted name; states and updates are flattened too."""
+
+    name: str
+    period: float
+    states: dict[str, FlatState]
+    updates: dict[str, FlatEquation]
+    """dotted state name -> FlatEquation(symbol(state), next value, text, loc)"""
+    loc: SourceLoc
+    period_loc: SourceLoc
+
+
+@dataclass
 class FlatModel:
     name: str
     doc: str
@@ -81,6 +94,8 @@ class FlatModel:
     lyapunov: LyapunovSection | None = None
     """The top-level model's certificate; top-level names need no prefix."""
     operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
+    discrete: list[FlatClock] = field(default_factory=list)
+    """Every discrete block of every component (compiler.discrete schedules them)."""
 
 
 def flatten(model: ir.ModelIR) -> FlatModel:
@@ -134,6 +149,14 @@ class _Flattener:
                 FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc))
         if model.multibody is not None:
             self.add_multibody(model.multibody, prefix, rename, start_values)
+        for clock_name, clock in model.discrete.items():
+            self.flat.discrete.append(FlatClock(
+                prefix + clock_name, clock.period,
+                {prefix + n: replace(st, name=prefix + n, start=rename(st.start))
+                 for n, st in clock.states.items()},
+                {prefix + n: FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc)
+                 for n, eq in clock.updates.items()},
+                clock.loc, clock.period_loc))
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
 

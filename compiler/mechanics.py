@@ -15,7 +15,7 @@ of non-trivial speeds leave as LinearSystems, solved numerically in the generate
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import sympy
@@ -117,12 +117,6 @@ class _Motion:
     """World orientation A_0F and world position of the origin, made when needed."""
 
 
-@dataclass
-class _BodyTerms:
-    frame: str
-    cg_partials: dict[int, Vec] = field(default_factory=dict)
-
-
 class _Jourdain:
     def __init__(self, flat: FlatModel, system: mb.MultibodyIR) -> None:
         self.flat = flat
@@ -186,8 +180,7 @@ class _Jourdain:
         for step in reversed(frame.rotations):
             # omega_rel in this frame's components: each angle rate about its own axis,
             # carried through the rotations that follow it
-            tail = rotation
-            axis_in_frame = (tail[step.axis][0], tail[step.axis][1], tail[step.axis][2])
+            axis_in_frame = rotation[step.axis]
             relative_omega = add(relative_omega, scale(self.rate(step.angle), axis_in_frame))
             rotation = mat_mat(elementary_rotation(step.axis, step.angle), rotation)
         rotation = self.define_mat(f"{frame.name}.R", rotation)

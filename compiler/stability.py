@@ -65,6 +65,9 @@ def start_point(model: DerivedModel) -> dict[sympy.Symbol, float]:
     start = evaluate(model.start, values)
     for i, state in enumerate(model.states):
         values[symbol(state.name)] = sympy.Float(start.get(i, 0.0))
+    if getattr(model, "discrete", None) is not None:  # discrete states at their start
+        for j, value in evaluate(model.discrete_start, values).items():
+            values[symbol(model.discrete.states[j].name)] = sympy.Float(value)
     return values
 
 

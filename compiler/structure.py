@@ -15,6 +15,7 @@ import sympy
 from networkx.algorithms import bipartite
 from sympy.solvers.solveset import NonlinearError
 
+from dynco.compiler.discrete import DiscreteSchedule, schedule
 from dynco.compiler.flatten import FlatEquation, FlatModel, FlatParameter, FlatState
 from dynco.compiler.linear_system import LinearSystem
 from dynco.dsl import ir
@@ -51,6 +52,8 @@ class OdeSystem:
     linear_systems: list[tuple[int, LinearSystem]] = field(default_factory=list)
     """(position, system): solved numerically after the first `position` assignments;
     the derivatives it determines have no assignment."""
+    discrete: DiscreteSchedule | None = None
+    """The sampled blocks; their states are known symbols here, like parameters."""
 
 
 def derivative_symbol(state: str) -> sympy.Symbol:
@@ -87,11 +90,14 @@ def analyse_structure(flat: FlatModel) -> OdeSystem:
     columns = [(n, out.expr) for n, out in flat.outputs.items()]
     columns += [(n, symbol(n)) for n in flat.states]
     columns += [(n, symbol(n)) for n, v in flat.variables.items() if not v.alias]
+    discrete = schedule(flat)
+    if discrete is not None:
+        columns += [(st.name, symbol(st.name)) for st in discrete.states]
     return OdeSystem(flat.name, flat.doc, flat.loc, list(flat.states.values()),
                      _order_parameters(flat), assignments,
                      [derivative_symbol(s) for s in flat.states], columns, flat.experiment,
                      flat.sources, list(flat.outputs), flat.equations, flat.lyapunov,
-                     flat.operating_points, linear_systems=systems)
+                     flat.operating_points, linear_systems=systems, discrete=discrete)
 
 
 def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:

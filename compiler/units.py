@@ -38,7 +38,8 @@ def _registry() -> pint.UnitRegistry:
 def check_units(flat: FlatModel) -> FlatModel:
     """Raise a located DyncoError on any dimension mismatch; values become SI."""
     dims = {TIME.name: (("[time]", Fraction(1)),)}
-    tables = (flat.parameters, flat.states, flat.variables, flat.outputs)
+    tables = (flat.parameters, flat.states, flat.variables, flat.outputs,
+              *(clock.states for clock in flat.discrete))
     for table in tables:
         for item in table.values():
             if item.unit is not None:
@@ -54,6 +55,9 @@ def check_units(flat: FlatModel) -> FlatModel:
                           var.loc)
     for name, out in flat.outputs.items():
         checker.equal(symbol(name), out.expr, f"output {name}", out.loc)
+    for clock in flat.discrete:
+        for name, update in clock.updates.items():
+            checker.equal(update.lhs, update.rhs, f"the update of {name}", update.loc)
     for name, par in flat.parameters.items():
         if not par.free:
             checker.equal(symbol(name), par.value, f"the value of {name}",

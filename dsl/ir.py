@@ -102,6 +102,21 @@ class Experiment:
     atol: float = 1e-8
     output_interval: float | None = None
     solver: str = "bdf"
+    max_step: float | None = None
+    """Largest solver step, so that short road obstacles or pulses are not stepped over."""
+
+
+@dataclass
+class DiscreteClock:
+    """A `discrete:` block: states sampled every `period` seconds, held in between."""
+
+    name: str
+    period: float
+    states: dict[str, State]
+    updates: dict[str, "Equation"]
+    """state name -> Equation(symbol(state), next value, text, loc)."""
+    loc: SourceLoc
+    period_loc: SourceLoc
 
 
 @dataclass
@@ -126,6 +141,12 @@ class ModelIR:
     lyapunov: LyapunovSection | None = None
     """A candidate Lyapunov function for `dynco analyze` (dsl/analysis_section.py)."""
     operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
+    discrete: dict[str, DiscreteClock] = field(default_factory=dict)
+    """Sampled blocks (docs/model-format.md, `discrete`)."""
+
+    def discrete_states(self) -> dict[str, State]:
+        """Every discrete state of every clock of this model, by local name."""
+        return {name: st for clock in self.discrete.values() for name, st in clock.states.items()}
 
     def signal_names(self) -> dict[str, SourceLoc]:
         """Every name this model declares, with where it was declared."""
@@ -135,4 +156,5 @@ class ModelIR:
             names.update({name: item.loc for name, item in table.items()})
         if self.multibody is not None:
             names.update(self.multibody.signal_names())
+        names.update({name: st.loc for name, st in self.discrete_states().items()})
         return names

@@ -30,6 +30,8 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
     for kind, table in _KINDS:
         if head in getattr(model, table):
             return kind
+    if head in model.discrete_states():
+        return "discrete state"
     return model.multibody.member_kind(head) if model.multibody is not None else None
 
 
@@ -52,6 +54,7 @@ class _Validator:
         self.components(model)
         self.connections(model)
         validate_multibody(model, member_kind)
+        self.discrete(model)
         validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:
@@ -67,6 +70,36 @@ class _Validator:
                         "every parameter, input, state, variable, output and component "
                         "of a model needs its own name")
                 seen[name] = (kind, item.loc)
+
+    def discrete(self, model: ir.ModelIR) -> None:
+        """Discrete states: own names, constant starts, one update each from known names."""
+        seen = {name: item.loc for _, table in _KINDS
+                for name, item in getattr(model, table).items()}
+        if model.multibody is not None:
+            seen.update(model.multibody.signal_names())
+        for clock in model.discrete.values():
+            check_identifier(clock.name, clock.loc, "discrete block")
+            for name, st in clock.states.items():
+                check_identifier(name, st.loc, "discrete state")
+                if name in seen:
+                    raise DyncoError(f"duplicate name {name!r}: the discrete state clashes "
+                                     f"with a declaration at line {seen[name].line}", st.loc,
+                                     "every name of a model must be unique")
+                seen[name] = st.loc
+                _require_parameters(st.start, model, st.loc, f"the start value of {name}")
+            for name, update in clock.updates.items():
+                if name not in clock.states:
+                    raise DyncoError(f"update for {name!r}, which is not a discrete state of "
+                                     f"block {clock.name}", update.loc,
+                                     f"declare it under `discrete: {clock.name}: states:`; "
+                                     + _choices(clock.states))
+                self.expression(model, update.rhs, update.loc, f"the update of {name}",
+                                allow_der=False)
+            for name, st in clock.states.items():
+                if name not in clock.updates:
+                    raise DyncoError(f"discrete state {name!r} has no update", st.loc,
+                                     f"add `{name}: <next value>` under `update:` of "
+                                     f"block {clock.name}")
 
     def parameter_values(self, model: ir.ModelIR) -> None:
         """Parameter values, input values and start values may use parameters only."""

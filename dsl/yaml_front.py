@@ -10,7 +10,7 @@ from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from dynco.dsl import ir
-from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression
+from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
 from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_points
 from dynco.dsl.embedded_section import read_embedded_section
 from dynco.dsl.multibody_yaml import read_multibody_section
@@ -18,7 +18,7 @@ from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
-                  "lyapunov", "operating_points")
+                  "lyapunov", "operating_points", "discrete")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal")
@@ -26,7 +26,9 @@ VARIABLE_KEYS = ("expr", "unit", "doc")
 OUTPUT_KEYS = ("expr", "unit")
 COMPONENT_KEYS = ("model", "parameters", "start", "doc")
 CONNECT_KEYS = ("from", "to")
-EXPERIMENT_KEYS = ("stop_time", "rtol", "atol", "output_interval", "solver")
+DISCRETE_KEYS = ("period", "rate", "states", "update", "doc")
+DISCRETE_STATE_KEYS = ("start", "unit", "doc")
+EXPERIMENT_KEYS = ("stop_time", "rtol", "atol", "output_interval", "solver", "max_step")
 SOLVERS = ("bdf", "adams")
 LIBRARY = Path(__file__).resolve().parent.parent / "models"
 
@@ -296,6 +298,43 @@ class _Model:
 
     def read_operating_points(self, model: ir.ModelIR, node: Node) -> None:
         model.operating_points = read_operating_points(self, node)
+
+    def read_discrete(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "discrete"):
+            fields, loc = self.fields(value, f"discrete block {name}", DISCRETE_KEYS, "period")
+            model.discrete[name] = self.discrete_clock(name, fields, self.loc(key_node))
+
+    def discrete_clock(self, name: str, fields: dict[str, Node], loc: SourceLoc
+                       ) -> ir.DiscreteClock:
+        if ("period" in fields) == ("rate" in fields):
+            raise DyncoError(f"discrete block {name!r} needs exactly one of `period` (s) and "
+                             "`rate` (Hz)", loc, "e.g. `period: 1/3000` or `rate: 3000`")
+        key = "period" if "period" in fields else "rate"
+        number = self.number(fields[key], f"{key} of discrete block {name}")
+        if not number > 0:
+            raise DyncoError(f"{key} of discrete block {name!r} must be positive, got "
+                             f"{number:g}", self.loc(fields[key]))
+        period = number if key == "period" else 1.0 / number
+        states: dict[str, ir.State] = {}
+        if "states" in fields:
+            for st_name, st_key, st_value in self.entries(fields["states"],
+                                                          f"states of discrete block {name}"):
+                st_fields, _ = self.fields(st_value, f"discrete state {st_name}",
+                                           DISCRETE_STATE_KEYS, "start")
+                start = self.value_expr(st_fields, "start", f"discrete state {st_name}")
+                states[st_name] = ir.State(
+                    st_name, sympy.Integer(0) if start is None else start,
+                    self.unit(st_fields, st_name), self.doc(st_fields, st_name),
+                    self.loc(st_key))
+        updates: dict[str, ir.Equation] = {}
+        if "update" in fields:
+            for st_name, st_key, expr_node in self.entries(fields["update"],
+                                                           f"update of discrete block {name}"):
+                text = self.text(expr_node, f"the update of {st_name}")
+                expr = parse_expression(text, self.loc(expr_node))
+                updates[st_name] = ir.Equation(symbol(st_name), expr,
+                                               f"{st_name}(k+1) = {text}", self.loc(st_key))
+        return ir.DiscreteClock(name, period, states, updates, loc, self.loc(fields[key]))
 
     def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
         exp = model.experiment

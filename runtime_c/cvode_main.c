@@ -480,6 +480,7 @@ static int solver_create(solver *s, const dy_model *m, const options *o,
         set_tolerances(s, m, o) != CV_SUCCESS ||
         CVodeSetMaxNumSteps(s->cvode, MAX_STEPS_PER_OUTPUT) != CV_SUCCESS ||
         CVodeSetMaxHnilWarns(s->cvode, 1) != CV_SUCCESS ||
+        (m->max_step > 0.0 && CVodeSetMaxStep(s->cvode, m->max_step) != CV_SUCCESS) ||
         CVodeSetStopTime(s->cvode, o->stop_time) != CV_SUCCESS)
         return -1;
     return o->use_adams ? attach_fixed_point(s) : attach_newton_dense(s, m);
@@ -633,6 +634,104 @@ static int integrate(const dy_model *m, const options *o, const double *p,
     return status;
 }
 
+/* ---- discrete (sampled) states --------------------------------------- */
+
+/* A sample this close to an output time is taken to be at it, so that
+ * k * base_period and i * output_interval meant to coincide do. */
+#define SAMPLE_COINCIDENCE 1e-9
+
+/* Advances the continuous states (if any) from *tcur to t, which must not
+ * lie beyond the next sample; CVODE stops exactly at stop and never steps
+ * over it. Returns a CVODE flag (CV_SUCCESS without states). */
+static int advance(solver *s, run_state *rs, double *tcur, double t,
+                   double stop)
+{
+    sunrealtype tret = *tcur;
+    int flag;
+    if (s == NULL || !(t > *tcur)) {
+        *tcur = t;
+        return CV_SUCCESS;
+    }
+    rs->fault_row = -1;
+    CVodeSetMinStep(s->cvode, MIN_STEP_ULPS * DBL_EPSILON * *tcur);
+    CVodeSetStopTime(s->cvode, stop);
+    flag = CVode(s->cvode, t, s->x, &tret, CV_NORMAL);
+    *tcur = flag < 0 ? tret : t;
+    return flag;
+}
+
+/* Like integrate(), with samples at k * base_period: CVODE integrates to
+ * each sample instant exactly, the discrete update runs there, and CVODE
+ * is re-initialised from the same continuous state. A row at a sample
+ * instant shows the values after the update. */
+static int integrate_sampled(const dy_model *m, const options *o, double *p,
+                             const double *x0, dy_csv *csv, double *y, long n)
+{
+    run_state rs;
+    solver cv, *s = NULL;
+    const double *x = x0;
+    double tcur = 0.0;
+    double tol = SAMPLE_COINCIDENCE * m->base_period;
+    long i, tick = 1;
+    int status = 0, flag = CV_SUCCESS;
+
+    memset(&rs, 0, sizeof rs);
+    rs.m = m;
+    rs.p = p;
+    rs.fault_row = -1;
+    if (m->n_states > 0) {
+        if (solver_create(&cv, m, o, &rs, x0) != 0) {
+            fprintf(stderr, "dynco: setting up CVODE failed%s%s\n",
+                    rs.message[0] ? ": " : "", rs.message);
+            solver_free(&cv);
+            return EXIT_IO;
+        }
+        s = &cv;
+        x = NV_DATA_S(cv.x);
+    }
+    for (i = 1; i <= n && status == 0; ++i) {
+        double tout = i == n ? o->stop_time : (double)i * o->output_interval;
+        double sample = (double)tick * m->base_period;
+        while (status == 0 && sample <= tout + tol) {
+            double ts = fabs(sample - tout) <= tol ? tout : sample;
+            flag = advance(s, &rs, &tcur, ts, ts);
+            if (flag < 0) {
+                status = EXIT_SIMULATION;
+                break;
+            }
+            m->discrete_update(ts, x, p, tick);
+            if (s != NULL && CVodeReInit(s->cvode, ts, s->x) != CV_SUCCESS) {
+                fprintf(stderr, "dynco: re-initialising CVODE at the sample "
+                                "t = %.9g failed%s%s\n",
+                        ts, rs.message[0] ? ": " : "", rs.message);
+                if (o->stats)
+                    print_stats(s);
+                solver_free(s);
+                return EXIT_SIMULATION;
+            }
+            sample = (double)++tick * m->base_period;
+        }
+        if (status == 0) {
+            double stop = sample < o->stop_time ? sample : o->stop_time;
+            flag = advance(s, &rs, &tcur, tout, stop > tout ? stop : tout);
+            if (flag < 0)
+                status = EXIT_SIMULATION;
+        }
+        if (status != 0) {
+            dy_csv_flush(csv);
+            report_failure(s, &rs, flag, tcur, o->use_adams);
+            break;
+        }
+        write_row(csv, m, tout, x, p, y);
+    }
+    if (s != NULL) {
+        if (o->stats)
+            print_stats(s);
+        solver_free(s);
+    }
+    return status;
+}
+
 /* A model without states needs no solver: only its outputs are sampled. */
 static void sample_only(const dy_model *m, const options *o, const double *p,
                         const double *x0, dy_csv *csv, double *y, long n)
@@ -662,12 +761,16 @@ static int simulate(const dy_model *m, const options *o, double *p, FILE *out)
     }
     if (m->dependent_params)
         m->dependent_params(p);
+    if (m->n_discrete > 0)
+        m->discrete_start(p);
     m->start(p, x0);
     status = check_initial_state(m, x0);
     if (status == 0) {
         dy_csv_header(&csv, "time", m->column_names, m->n_columns);
         write_row(&csv, m, 0.0, x0, p, y);
-        if (m->n_states > 0)
+        if (m->n_discrete > 0)
+            status = integrate_sampled(m, o, p, x0, &csv, y, n);
+        else if (m->n_states > 0)
             status = integrate(m, o, p, x0, &csv, y, n);
         else
             sample_only(m, o, p, x0, &csv, y, n);
@@ -702,7 +805,8 @@ int main(int argc, char **argv)
 {
     const dy_model *m = dynco_main_model();
     options o;
-    double *p = malloc(((size_t)m->n_params + 1) * sizeof *p);
+    /* discrete states live after the parameters (dynco_model.h) */
+    double *p = malloc(((size_t)m->n_params + (size_t)m->n_discrete + 1) * sizeof *p);
     FILE *out = stdout;
     int status;
 

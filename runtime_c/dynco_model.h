@@ -46,6 +46,24 @@ typedef struct dy_model {
      * atol * state_nominal[i], like Modelica's nominal attribute, so states
      * in Pa and in m can share one --atol */
     const double *state_nominal;
+
+    /* largest step CVODE may take; 0: no limit */
+    double max_step;
+
+    /* Discrete (sampled) states, held between samples. They live in
+     * p[n_params .. n_params + n_discrete), so the caller allocates p with
+     * n_params + n_discrete slots. Samples are at t_k = k * base_period for
+     * k = 1, 2, ...; state j is updated at the ticks k that are multiples of
+     * discrete_every[j]. n_discrete 0: no samples, the rest unused (0).
+     * Generated models set these by designated initializers. */
+    int n_discrete;
+    double base_period;
+    const int *discrete_every;        /* [n_discrete]                        */
+    /* p[n_params + j] = start value of discrete state j, from p[0..n_params) */
+    void (*discrete_start)(double *p);
+    /* at the sample t = tick * base_period: computes every next value from the
+     * current t, x and p first, then writes those due at this tick */
+    void (*discrete_update)(double t, const double *x, double *p, long tick);
 } dy_model;
 
 /* Defined by the generated <m>_model.c. */

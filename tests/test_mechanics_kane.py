@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import sympy
 from sympy.physics import mechanics as me
 
 from dynco.dsl import Model

@@ -8,6 +8,7 @@ sampled, not proven.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -195,7 +196,8 @@ def region(loop: ClosedLoop, section: LyapunovSection) -> dict[str, tuple[float,
 def _region_points(loop: ClosedLoop, section: LyapunovSection) -> list[dict]:
     box = region(loop, section)
     names = list(box)
-    unit = qmc.Sobol(len(names), seed=_SEED).random(section.samples)
+    power = max(1, math.ceil(math.log2(section.samples)))
+    unit = qmc.Sobol(len(names), seed=_SEED).random_base2(power)
     low = np.array([box[n][0] for n in names])
     high = np.array([box[n][1] for n in names])
     points = qmc.scale(unit, low, high)

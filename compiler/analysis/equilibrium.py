@@ -97,6 +97,12 @@ def _newton(loop: ClosedLoop, values: dict[sympy.Symbol, float], time: float,
     jac = sympy.lambdify([args], rhs.jacobian(loop.states).xreplace(rename).tolist(), "numpy")
     nominal = np.array([s.nominal for s in loop.ode.states], dtype=float)
     x = np.array(guess, dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _iterate(loop, f, jac, x, nominal, point_name)
+
+
+def _iterate(loop: ClosedLoop, f, jac, x: np.ndarray, nominal: np.ndarray,
+             point_name: str | None) -> tuple[list[float], int, float]:
     for iteration in range(MAX_ITERATIONS + 1):
         value, slope = np.array(f(x), dtype=float), np.array(jac(x), dtype=float)
         scale = np.maximum(nominal, np.abs(x))

@@ -30,10 +30,11 @@ class Channel:
     """None when a pole at the origin is left after cancellation."""
 
     def numerator(self) -> np.ndarray:
-        return self.gain * np.real_if_close(np.poly(self.zeros)) if self.gain else np.zeros(1)
+        """Coefficients, highest power first."""
+        return self.gain * np.atleast_1d(np.real_if_close(np.poly(self.zeros)))
 
     def denominator(self) -> np.ndarray:
-        return np.real_if_close(np.poly(self.poles))
+        return np.atleast_1d(np.real_if_close(np.poly(self.poles)))
 
 
 @dataclass
@@ -149,7 +150,7 @@ def _transmission_zeros(A, B, C, D) -> np.ndarray | None:
 
 
 def _channel(A, b, c, d: float, output: str, input_: str, poles: np.ndarray) -> Channel:
-    if not np.any(c) and d == 0 or not np.any(b) and d == 0:
+    if d == 0 and not (np.any(c) and np.any(b)):
         return Channel(output, input_, 0.0, np.zeros(0), np.zeros(0), 0.0)
     zeros = _pencil_zeros(A, b, c, np.array([[d]]))
     poles, zeros = _cancel(list(poles), list(zeros))

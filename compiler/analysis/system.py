@@ -5,9 +5,14 @@ from dataclasses import dataclass
 
 import sympy
 
-from dynco.compiler.structure import OdeSystem
+from dynco.compiler.linear_system import CHOLESKY, LinearSystem
+from dynco.compiler.structure import OdeSystem, derivative_symbol
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError, SourceLoc
+
+
+MAX_SYMBOLIC_SYSTEM = 6
+"""Mass matrices up to this size are inverted symbolically for the analysis."""
 
 
 @dataclass
@@ -46,9 +51,11 @@ def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> Cl
     for par in ode.parameters:
         if not par.free:
             definitions[symbol(par.name)] = par.value.xreplace(definitions)
-    signals: dict[sympy.Symbol, sympy.Expr] = {}
-    for sym, expr in ode.assignments:
-        signals[sym] = expr.xreplace(signals)
+    if ode.discrete is not None:
+        raise DyncoError("dynco analyze does not handle discrete (sampled) blocks yet",
+                         ode.discrete.loc, "analyse the continuous loop, or use --auto "
+                         "--sample-time for a loop sampled at a fixed period")
+    signals = _signals(ode)
     free = [p for p in ode.parameters if p.free]
     values = {symbol(p.name): float(p.value) for p in free}
     for name, value in (overrides or {}).items():
@@ -62,6 +69,35 @@ def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> Cl
     columns = dict(ode.columns)
     loop.outputs = [(name, loop.in_free_parameters(columns[name])) for name in ode.outputs]
     return loop
+
+
+def _signals(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every assignment, and every linear system solved symbolically, in evaluation order."""
+    signals: dict[sympy.Symbol, sympy.Expr] = {}
+    systems = sorted(ode.linear_systems, key=lambda item: item[0])
+    for position in range(len(ode.assignments) + 1):
+        for _, system in (item for item in systems if item[0] == position):
+            signals.update(_solved(system, signals))
+        if position < len(ode.assignments):
+            sym, expr = ode.assignments[position]
+            signals[sym] = expr.xreplace(signals)
+    return signals
+
+
+def _solved(system: LinearSystem, signals: dict[sympy.Symbol, sympy.Expr]
+            ) -> dict[sympy.Symbol, sympy.Expr]:
+    if system.size > MAX_SYMBOLIC_SYSTEM:
+        raise DyncoError(f"{system.label}: {system.size} derivatives from one linear system are "
+                         f"too many to solve symbolically (the limit is {MAX_SYMBOLIC_SYSTEM})",
+                         system.loc)
+    matrix = sympy.zeros(system.size, system.size)
+    for (row, col), entry in system.matrix.items():
+        matrix[row, col] = entry.xreplace(signals)
+        if system.method == CHOLESKY:
+            matrix[col, row] = matrix[row, col]
+    rhs = sympy.Matrix([e.xreplace(signals) for e in system.rhs])
+    solution = matrix.LUsolve(rhs)
+    return {derivative_symbol(s): sympy.cancel(v) for s, v in zip(system.states, solution)}
 
 
 def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str:

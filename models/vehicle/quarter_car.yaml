@@ -32,9 +32,9 @@ variables:
   travel:  {expr: z_wheel - z_body, unit: m, doc: suspension compression}
   travel_rate: {expr: w_wheel - w_body, unit: m/s}
   F_spring: {expr: k_s*travel*(1 + (travel/s_prog)^2), unit: N}
-  F_damper: {expr: if_else(travel_rate > 0, d_comp*travel_rate, d_reb*travel_rate), unit: N}
+  F_damper: {expr: "if_else(travel_rate > 0, d_comp*travel_rate, d_reb*travel_rate)", unit: N}
   F_susp:  {expr: m_body*g + F_spring + F_damper, unit: N, doc: pushes body up and wheel down}
-  F_tyre:  {expr: max(F_t0 + k_t*(z_road - z_wheel) + d_t*(dz_road - w_wheel), 0), unit: N}
+  F_tyre:  {expr: "max(F_t0 + k_t*(z_road - z_wheel) + d_t*(dz_road - w_wheel), 0)", unit: N}
 multibody:
   gravity: [0, 0, -g]
   coordinates:
@@ -55,4 +55,4 @@ multibody:
 outputs:
   body_acceleration: {expr: (F_susp - m_body*g)/m_body, unit: m/s^2}
   tyre_load: {expr: F_tyre, unit: N}
-experiment: {stop_time: 2.0, rtol: 1e-8, atol: 1e-9, output_interval: 1e-3}
+experiment: {stop_time: 2.0, rtol: 1e-8, atol: 1e-9, output_interval: 1e-3, max_step: 1e-3}

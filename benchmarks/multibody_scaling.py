@@ -1,0 +1,165 @@
+"""n-link planar chain, n = 2..20: dynco's Jourdain generator against sympy's KanesMethod
+(derive, cse + C code, compile) and one right-hand-side call against Pinocchio's ABA.
+
+    .venv/bin/python benchmarks/multibody_scaling.py [--sizes 2 4 7 10 15 20] [--kane-max 10]
+
+Pinocchio (`pip install pin`) is optional: without it that column stays empty.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import tempfile
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+
+from dynco.compiler.build import C_FLAGS, runtime_dir
+from dynco.compiler.codegen import generate
+from dynco.compiler.derive import derive
+from dynco.compiler.pipeline import to_ode
+from dynco.dsl import Model
+
+LENGTH, MASS, INERTIA, CALLS = 0.5, 1.0, 0.02, 200_000
+
+HARNESS = r"""#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <time.h>
+#include "dynco_model.h"
+int main(void) {
+    const dy_model *m = dynco_main_model();
+    double x[64], p[64], f[64], sink = 0.0;
+    struct timespec a, b;
+    long i, calls = %(calls)d;
+    int k;
+    for (k = 0; k < m->n_params; ++k) p[k] = m->param_defaults[k];
+    for (k = 0; k < m->n_states; ++k) x[k] = 0.1 * (k + 1);
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    for (i = 0; i < calls; ++i) { x[0] += 1e-12; m->rhs(0.0, x, p, f); sink += f[m->n_states - 1]; }
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    printf("%%.6g %%g\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / calls, sink);
+    return 0;
+}
+"""
+
+
+def chain(n: int) -> Model:
+    m = Model(f"Chain{n}")
+    g = m.parameter("g", 9.81, unit="m/s^2")
+    mb = m.multibody()
+    mb.gravity(0, -g, 0)
+    parent, offset = "world", 0.0
+    for i in range(1, n + 1):
+        q = mb.coordinate(f"q{i}", unit="rad")
+        mb.speed(f"u{i}", rate_of=q, unit="rad/s")
+        mb.frame(f"l{i}", parent=parent, translate=[offset, 0, 0], rotate=[("z", q)])
+        mb.body(f"l{i}", mass=MASS, cg=[LENGTH / 2, 0, 0], inertia=[INERTIA] * 3)
+        parent, offset = f"l{i}", LENGTH
+    return m
+
+
+def time_dynco(n: int, work: Path) -> dict[str, float]:
+    started = time.perf_counter()
+    derived = derive(to_ode(chain(n).build())[1])
+    derived_at = time.perf_counter()
+    code = generate(derived)
+    generated_at = time.perf_counter()
+    for name, text in code.files.items():
+        (work / name).write_text(text)
+    (work / "harness.c").write_text(HARNESS % {"calls": CALLS})
+    rt = runtime_dir()
+    sources = [work / f"{code.stem}_model.c", rt / "dy_linalg.c", work / "harness.c"]
+    subprocess.run(["cc", *C_FLAGS, f"-I{rt}", "-o", str(work / "bench"), *map(str, sources),
+                    "-lm"], check=True)
+    compiled_at = time.perf_counter()
+    call = float(subprocess.run([str(work / "bench")], capture_output=True, text=True,
+                                check=True).stdout.split()[0])
+    return {"derive": derived_at - started, "generate": generated_at - derived_at,
+            "compile": compiled_at - generated_at, "call_ns": call}
+
+
+def time_kane(n: int, work: Path) -> dict[str, float]:
+    import sympy
+    from sympy.physics import mechanics as me
+    started = time.perf_counter()
+    q, u = me.dynamicsymbols(f"q1:{n + 1}"), me.dynamicsymbols(f"u1:{n + 1}")
+    frame_n = me.ReferenceFrame("N")
+    joint = me.Point("O")
+    joint.set_vel(frame_n, 0)
+    parent, bodies, loads = frame_n, [], []
+    for i in range(n):
+        link = parent.orientnew(f"L{i}", "Axis", (q[i], parent.z))
+        link.set_ang_vel(parent, u[i] * parent.z)
+        centre = joint.locatenew(f"G{i}", LENGTH / 2 * link.x)
+        centre.v2pt_theory(joint, frame_n, link)
+        bodies.append(me.RigidBody(f"B{i}", centre, link, MASS,
+                                   (me.inertia(link, INERTIA, INERTIA, INERTIA), centre)))
+        loads.append((centre, -MASS * 9.81 * frame_n.y))
+        tip = joint.locatenew(f"J{i}", LENGTH * link.x)
+        tip.v2pt_theory(joint, frame_n, link)
+        joint, parent = tip, link
+    kane = me.KanesMethod(frame_n, q, u, kd_eqs=[a.diff() - b for a, b in zip(q, u)])
+    kane.kanes_equations(bodies, loads)
+    derived_at = time.perf_counter()
+    plain = {s: sympy.Symbol(f"s{k}") for k, s in enumerate(list(q) + list(u))}
+    exprs = [e.xreplace(plain) for e in list(kane.mass_matrix) + list(kane.forcing)]
+    temps, reduced = sympy.cse(exprs)
+    lines = [f"double {t} = {sympy.ccode(e)};" for t, e in temps]
+    lines += [f"out[{i}] = {sympy.ccode(e)};" for i, e in enumerate(reduced)]
+    args = ", ".join(f"double s{k}" for k in range(2 * n))
+    source = "#include <math.h>\nvoid kane(" + args + ", double *out) {\n" + "\n".join(lines) + "\n}\n"
+    generated_at = time.perf_counter()
+    (work / "kane.c").write_text(source)
+    subprocess.run(["cc", "-std=c99", "-O2", "-c", "-o", str(work / "kane.o"), str(work / "kane.c")],
+                   check=True)
+    return {"derive": derived_at - started, "generate": generated_at - derived_at,
+            "compile": time.perf_counter() - generated_at}
+
+
+def time_pinocchio(n: int) -> float | None:
+    """One ABA call in ns, through pinocchio's Python binding (binding overhead included)."""
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    model = pin.Model()
+    parent = 0
+    for i in range(n):
+        placement = pin.SE3(np.eye(3), np.array([LENGTH if i else 0.0, 0, 0]))
+        parent = model.addJoint(parent, pin.JointModelRZ(), placement, f"j{i}")
+        inertia = pin.Inertia(MASS, np.array([LENGTH / 2, 0, 0]), np.eye(3) * INERTIA)
+        model.appendBodyToJoint(parent, inertia, pin.SE3.Identity())
+    model.gravity.linear = np.array([0, -9.81, 0])
+    data = model.createData()
+    q, v, tau = 0.1 * np.arange(1, n + 1), np.zeros(n), np.zeros(n)
+    calls = 20_000
+    return timeit.timeit(lambda: pin.aba(model, data, q, v, tau), number=calls) / calls * 1e9
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[2, 4, 7, 10, 15, 20])
+    parser.add_argument("--kane-max", type=int, default=10,
+                        help="largest n for KanesMethod (it grows steeply)")
+    args = parser.parse_args()
+    print("| n | dynco derive | generate | gcc -O2 | rhs call | Kane derive | cse + ccode | gcc -O2 | Pinocchio ABA (Python call) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n in args.sizes:
+        with tempfile.TemporaryDirectory() as tmp:
+            work = Path(tmp)
+            d = time_dynco(n, work)
+            k = time_kane(n, work) if n <= args.kane_max else None
+        p = time_pinocchio(n)
+        kane_cols = (f"{k['derive']:.2f} s | {k['generate']:.2f} s | {k['compile']:.2f} s"
+                     if k else "— | — | —")
+        pin_col = f"{p / 1000:.1f} µs" if p is not None else "—"
+        print(f"| {n} | {d['derive']:.2f} s | {d['generate']:.2f} s | {d['compile']:.2f} s | "
+              f"{d['call_ns']:.0f} ns | {kane_cols} | {pin_col} |", flush=True)
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    main()

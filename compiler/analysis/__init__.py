@@ -1,0 +1,72 @@
+"""compiler.analysis: OdeSystem -> AnalysisReport (operating point, A B C D, poles and zeros,
+stability limits, Lyapunov certificates, regressors). See docs/analysis.md."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from dynco.compiler.analysis.auto_lyapunov import AutoLyapunov, auto_lyapunov
+from dynco.compiler.analysis.certificate import Certificate, check_certificate
+from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
+from dynco.compiler.analysis.linearise import Linearisation, linearise
+from dynco.compiler.analysis.regressor import RegressorRow, regressor
+from dynco.compiler.analysis.stability_limit import StabilityLimit, stability_limit
+from dynco.compiler.analysis.system import ClosedLoop, closed_loop
+from dynco.compiler.structure import OdeSystem
+from dynco.dsl.source import DyncoError
+
+
+@dataclass
+class AnalysisRequest:
+    overrides: dict[str, float] = field(default_factory=dict)
+    """Parameter (or input) values by flattened or unambiguous short name."""
+    operating_point: str | None = None
+    time: float | None = None
+    """The frozen time of the linearisation (default: the operating point's, else 0)."""
+    linearise: bool = True
+    stability_parameter: str | None = None
+    auto_lyapunov: bool = False
+    sample_time: float | None = None
+    certificate: bool = False
+    regressor: bool = False
+    unknown: list[str] | None = None
+    """The parameters the regressor treats as unknown (default: all free parameters)."""
+
+
+@dataclass
+class AnalysisReport:
+    loop: ClosedLoop
+    equilibrium: Equilibrium | None = None
+    linearisation: Linearisation | None = None
+    stability_limit: StabilityLimit | None = None
+    auto_lyapunov: AutoLyapunov | None = None
+    certificate: Certificate | None = None
+    regressor: list[RegressorRow] | None = None
+
+    @property
+    def claims_hold(self) -> bool:
+        """False when a claimed certificate (or its decay rate) is not established."""
+        return self.certificate is None or self.certificate.valid
+
+
+def analyse(ode: OdeSystem, request: AnalysisRequest) -> AnalysisReport:
+    """Run the requested analyses on `ode`."""
+    loop = closed_loop(ode, request.overrides)
+    report = AnalysisReport(loop)
+    if request.linearise or request.stability_parameter or request.auto_lyapunov:
+        report.equilibrium = find_equilibrium(loop, request.operating_point, request.time)
+        report.linearisation = linearise(loop, report.equilibrium)
+    if request.stability_parameter:
+        report.stability_limit = stability_limit(loop, report.equilibrium,
+                                                 request.stability_parameter)
+    if request.auto_lyapunov:
+        report.auto_lyapunov = auto_lyapunov(report.linearisation.A, request.sample_time)
+    if request.certificate:
+        if ode.lyapunov is None:
+            raise DyncoError("the model has no lyapunov section to check", ode.loc,
+                             "add `lyapunov:` with coordinates and V (docs/analysis.md), "
+                             "or use --auto for the linearisation")
+        values = report.equilibrium.values if report.equilibrium else loop.values
+        report.certificate = check_certificate(loop, ode.lyapunov, values)
+    if request.regressor:
+        report.regressor = regressor(loop, request.unknown)
+    return report
