@@ -67,12 +67,14 @@ static void columns(double t, const double *x, const double *p, double *y)
     y[2] = x[Y] - yd;
 }
 
+/* designated initializers: fields added to dy_model later default to zero */
 static const dy_model model = {
-    "HydraulicP", 3, 9, 8, 3,
-    state_names, param_names, param_defaults, column_names,
-    4.0, 1e-8, 1e-10, 1e-3, 0,
-    dependent_params, start, rhs, jac, columns,
-    state_nominal};
+    .name = "HydraulicP", .n_states = 3, .n_params = 9, .n_free_params = 8, .n_columns = 3,
+    .state_names = state_names, .param_names = param_names,
+    .param_defaults = param_defaults, .column_names = column_names,
+    .stop_time = 4.0, .rtol = 1e-8, .atol = 1e-10, .output_interval = 1e-3, .use_adams = 0,
+    .dependent_params = dependent_params, .start = start, .rhs = rhs, .jac = jac,
+    .columns = columns, .state_nominal = state_nominal};
 
 const dy_model *dynco_main_model(void)
 {
