@@ -147,14 +147,20 @@ experiment: {stop_time: 2, output_interval: 0.05, rtol: 1e-11, atol: 1e-13}
 """
 
 
-def test_discrete_p_controller_matches_sampled_recursion(write_model):
-    res = simulate(write_model(PLANT))
+def sampled_p_loop(n: int) -> tuple[list[float], list[float]]:
+    """x(k+1) = a x(k) + (1 - a) K u(k), u(k) = Kp (r - x(k)): the exact sampled-data loop."""
     T, tau, K, Kp, r = 0.05, 0.2, 2.0, 1.5, 1.0
     a = math.exp(-T / tau)
     x, u = [0.0], [0.0]
-    for k in range(1, len(res.time)):
+    for _ in range(1, n):
         x.append(a * x[-1] + (1 - a) * K * u[-1])
         u.append(Kp * (r - x[-1]))
+    return x, u
+
+
+def test_discrete_p_controller_matches_sampled_recursion(write_model):
+    res = simulate(write_model(PLANT))
+    x, u = sampled_p_loop(len(res.time))
     np.testing.assert_allclose(res.x, x, rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(res.u, u, rtol=1e-8, atol=1e-10)
 
@@ -211,14 +217,9 @@ def test_embedded_target_updates_every_n_steps(write_model, tmp_path):
     csv = tmp_path / "run.csv"
     subprocess.run([str(build.host), "--output", str(csv)], check=True)
     res = read_csv(csv)
-    T, tau, K, Kp, r = 0.05, 0.2, 2.0, 1.5, 1.0
-    a = math.exp(-T / tau)
-    x, u = 0.0, 0.0
-    expected = {}
-    for k in range(1, 40):
-        x = a * x + (1 - a) * K * u
-        u = Kp * (r - x)
-        expected[k] = (x, u)
+    T = 0.05
+    xs, us = sampled_p_loop(40)
+    expected = {k: (xs[k], us[k]) for k in range(1, 40)}
     for k, (xk, uk) in expected.items():
         row = int(np.argmin(abs(res.time - k * T)))
         assert res.time[row] == pytest.approx(k * T)
@@ -276,11 +277,6 @@ def test_discrete_block_in_a_component(write_model):
     write_model(CONTROLLER, "controller.yaml")
     res = simulate(write_model(LOOP))
     assert "ctrl.u" in res.columns
-    T, tau, K, Kp, r = 0.05, 0.2, 2.0, 1.5, 1.0
-    a = math.exp(-T / tau)
-    x, u = [0.0], [0.0]
-    for k in range(1, len(res.time)):
-        x.append(a * x[-1] + (1 - a) * K * u[-1])
-        u.append(Kp * (r - x[-1]))
+    x, u = sampled_p_loop(len(res.time))
     np.testing.assert_allclose(res.x, x, rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(res["ctrl.u"], u, rtol=1e-8, atol=1e-10)
