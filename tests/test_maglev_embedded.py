@@ -7,6 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
 from dynco.compiler.derive import derive
 from dynco.compiler.embedded_target import build_embedded
@@ -85,3 +86,22 @@ def test_controller_for_the_board_is_backward_euler_of_the_filter(tmp_path):
         zf = (zf + h / TF * gap) / (1 + h / TF)  # (zf1 - zf0)/h = (gap - zf1)/Tf
         expected.append(VE0 + KP * (gap - Z0) + KD * (gap - zf) / TF)
     np.testing.assert_allclose(result.Ve[1:], expected, rtol=2e-5)
+
+
+def test_embedded_loop_agrees_with_cvode_and_converges_at_first_order(tmp_path):
+    """CVODE (rtol 1e-9) is the reference for the 1 mm disturbance response. The loop's
+    linearly implicit Euler is first order: with h |lambda| ~ 0.08 for the fastest design
+    pole its error is a few per cent of the transient, and halving h halves it."""
+    example = EXAMPLES / "maglev" / "beam_levitation.yaml"
+    reference = simulate(example, rtol=1e-9, atol=1e-12)
+    transient = np.abs(reference.gap - reference.gap[-1]).max()
+    errors = []
+    for dt in (1 / 3000, 1 / 6000):
+        loop = run(build_embedded(example, tmp_path / f"loop{round(1 / dt)}", measure=False,
+                                  dt=dt))
+        gap = np.interp(reference.time, loop.time, loop.gap)
+        errors.append(np.abs(gap - reference.gap).max())
+        assert gap[-1] == pytest.approx(reference.gap[-1], abs=1e-7)
+    assert transient == pytest.approx(1e-3, rel=1e-3)
+    assert errors[0] < 0.1 * transient
+    assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.2)
