@@ -61,8 +61,10 @@ def derive(ode: OdeSystem) -> DerivedModel:
         # derive_program builds on this module's CodeBlock, hence the late import
         from dynco.compiler.derive_program import program_blocks
         rhs, jacobian, columns, program = program_blocks(ode)
+        values = None
     else:
-        rhs, jacobian, columns = _inlined_blocks(ode)
+        values = substituted_assignments(ode)
+        rhs, jacobian, columns = _inlined_blocks(ode, values)
         program = None
     params = ode.parameters
     n_free = sum(1 for p in params if p.free)
@@ -73,10 +75,18 @@ def derive(ode: OdeSystem) -> DerivedModel:
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
         rhs=rhs, jacobian=jacobian, columns=columns,
         experiment=ode.experiment, sources=ode.sources, program=program,
-        **_discrete_blocks(ode, program))
+        **_discrete_blocks(ode, program, values))
 
 
-def _discrete_blocks(ode: OdeSystem, program) -> dict:
+def substituted_assignments(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every assigned symbol as an expression of t, x and p alone."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for sym, expr in ode.assignments:
+        values[sym] = expr.xreplace(values)
+    return values
+
+
+def _discrete_blocks(ode: OdeSystem, program, values) -> dict:
     """Start and update code of the discrete states, every assignment substituted."""
     if ode.discrete is None:
         return {}
@@ -84,9 +94,6 @@ def _discrete_blocks(ode: OdeSystem, program) -> dict:
         raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems "
                          "numerically, which the simulation target cannot combine yet",
                          ode.discrete.loc, "keep discrete blocks out of multibody models")
-    values: dict[sympy.Symbol, sympy.Expr] = {}
-    for sym, expr in ode.assignments:
-        values[sym] = expr.xreplace(values)
     return dict(
         discrete=ode.discrete,
         discrete_start=shared_subexpressions(
@@ -95,11 +102,9 @@ def _discrete_blocks(ode: OdeSystem, program) -> dict:
             [(j, e.xreplace(values)) for j, e in enumerate(ode.discrete.updates)]))
 
 
-def _inlined_blocks(ode: OdeSystem) -> tuple[CodeBlock, CodeBlock, CodeBlock]:
+def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr]
+                    ) -> tuple[CodeBlock, CodeBlock, CodeBlock]:
     """rhs, analytic Jacobian and columns with every assignment substituted."""
-    values: dict[sympy.Symbol, sympy.Expr] = {}
-    for sym, expr in ode.assignments:
-        values[sym] = expr.xreplace(values)
     f = [values[d] for d in ode.derivatives]
     x = [symbol(s.name) for s in ode.states]
     n = len(x)
