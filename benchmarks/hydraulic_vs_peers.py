@@ -425,6 +425,10 @@ def benchmark_case(case: Case, executable: Path, repeats: int, work: Path) -> fl
                     "--output", str(reference_csv)], check=True)
     methods = [executable_method("dynco executable + CSV", [str(executable), *exp.flags(),
                                                       "--output", str(csv)], csv, grid),
+               executable_method("dynco --outputs-only", [str(executable), *exp.flags(),
+                                                         "--outputs-only", "--output",
+                                                         str(work / "outputs.csv")],
+                                 work / "outputs.csv", grid),
                *handwritten_methods(case, exp, work),
                scipy_method(case, exp, "LSODA", work / "lsoda.csv"),
                scipy_method(case, exp, "BDF", work / "bdf.csv"),

@@ -87,9 +87,10 @@ def _load(model):
 
 def run_arguments(stop_time: float | None = None, params: dict | None = None,
                   rtol: float | None = None, atol: float | None = None,
-                  output_interval: float | None = None) -> list[str]:
+                  output_interval: float | None = None, outputs_only: bool = False
+                  ) -> list[str]:
     """Command-line flags of the simulation executable for these settings."""
-    args: list[str] = []
+    args: list[str] = ["--outputs-only"] if outputs_only else []
     for flag, value in (("--stop-time", stop_time), ("--rtol", rtol), ("--atol", atol),
                         ("--output-interval", output_interval)):
         if value is not None:
@@ -102,10 +103,10 @@ def run_arguments(stop_time: float | None = None, params: dict | None = None,
 def simulate_to_file(model, output: str | Path, stop_time: float | None = None,
                      params: dict | None = None, rtol: float | None = None,
                      atol: float | None = None, output_interval: float | None = None,
-                     progress: Progress | None = None) -> None:
+                     progress: Progress | None = None, outputs_only: bool = False) -> None:
     """Build (or reuse) the executable and run it, writing the CSV to `output`."""
     executable = build_model(model, progress)
-    args = run_arguments(stop_time, params, rtol, atol, output_interval)
+    args = run_arguments(stop_time, params, rtol, atol, output_interval, outputs_only)
     done = subprocess.run([str(executable), *args, "--output", str(output)],
                           capture_output=True, text=True)
     if done.returncode == 2:
@@ -119,13 +120,14 @@ def simulate_to_file(model, output: str | Path, stop_time: float | None = None,
 def simulate(model, stop_time: float | None = None, params: dict | None = None,
              rtol: float | None = None, atol: float | None = None,
              output_interval: float | None = None, output: str | Path | None = None,
-             progress: Progress | None = None) -> SimulationResult:
-    """Simulate and read the result; on a solver failure the exception holds the rows so far."""
+             progress: Progress | None = None, outputs_only: bool = False) -> SimulationResult:
+    """Simulate and read the result; on a solver failure the exception holds the rows so far.
+    `outputs_only` writes just the model's outputs, not every state and variable."""
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(output) if output else Path(tmp) / "result.csv"
         try:
             simulate_to_file(model, csv, stop_time, params, rtol, atol, output_interval,
-                             progress)
+                             progress, outputs_only)
         except SimulationFailed as exc:
             exc.partial = read_csv(csv) if csv.is_file() and csv.stat().st_size else None
             raise

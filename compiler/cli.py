@@ -59,6 +59,8 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--output", type=Path, metavar="FILE.csv",
                      help="CSV file (default: <model>.csv beside the current directory)")
     sim.add_argument("--plot", type=Path, metavar="FILE.png")
+    sim.add_argument("--outputs-only", action="store_true",
+                     help="write only the model's outputs, not every state and variable")
     sim.set_defaults(run=_simulate)
 
     analyze = sub.add_parser("analyze", help="operating point, linearisation, stability limits, "
@@ -129,7 +131,7 @@ def _simulate(args) -> int:
     output.parent.mkdir(parents=True, exist_ok=True)
     simulate_to_file(args.model, output, stop_time=args.stop_time, params=params,
                      rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
-                     progress=_progress)
+                     progress=_progress, outputs_only=args.outputs_only)
     _progress(f"wrote {output}")
     if args.plot:
         from dynco.compiler.api import read_csv

@@ -35,6 +35,8 @@ class DerivedModel:
     parameters: list[FlatParameter]
     n_free: int
     column_names: list[str]
+    n_outputs: int
+    """The first n_outputs columns are the top-level outputs."""
     dependent: list[tuple[int, sympy.Expr]]
     """(parameter index, value) evaluated in order after the free parameters are set."""
     start: CodeBlock
@@ -71,6 +73,7 @@ def derive(ode: OdeSystem) -> DerivedModel:
     return DerivedModel(
         name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
         n_free=n_free, column_names=[name for name, _ in ode.columns],
+        n_outputs=len(ode.outputs),
         dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
         rhs=rhs, jacobian=jacobian, columns=columns,

@@ -53,6 +53,7 @@ typedef struct {
     int digits; /* 0: derived from rtol */
     int use_adams;
     int stats;
+    int outputs_only; /* write the model's outputs, not every state and variable */
     const char *output; /* NULL: stdout */
 } options;
 
@@ -104,6 +105,7 @@ static void print_usage(FILE *out, const char *prog, const dy_model *m)
             "  --output FILE        write CSV to FILE (default stdout)\n"
             "  --digits N           significant digits, 1..17 (default from rtol)\n"
             "  --adams | --bdf      integration method (default %s)\n"
+            "  --outputs-only       write only the model's outputs (faster)\n"
             "  --stats              print solver counters to stderr\n"
             "  --help               this text\n\n"
             "parameters:\n",
@@ -266,6 +268,10 @@ static int apply_option(const char *name, const char *v, const dy_model *m,
     }
     if (strcmp(name, "--stats") == 0) {
         o->stats = 1;
+        return 0;
+    }
+    if (strcmp(name, "--outputs-only") == 0) {
+        o->outputs_only = 1;
         return 0;
     }
     fprintf(stderr, "dynco: unknown argument '%s' (see --help)\n", name);
@@ -586,11 +592,16 @@ static int check_initial_state(const dy_model *m, const double *x0)
     return 0;
 }
 
-static void write_row(dy_csv *csv, const dy_model *m, double t,
+static int written_columns(const dy_model *m, const options *o)
+{
+    return o->outputs_only ? m->n_outputs : m->n_columns;
+}
+
+static void write_row(dy_csv *csv, const dy_model *m, const options *o, double t,
                       const double *x, const double *p, double *y)
 {
     m->columns(t, x, p, y);
-    dy_csv_row(csv, t, y, m->n_columns);
+    dy_csv_row(csv, t, y, written_columns(m, o));
 }
 
 /* Writes rows 1..n; row 0 is already out. Returns an exit status. */
@@ -626,7 +637,7 @@ static int integrate(const dy_model *m, const options *o, const double *p,
             status = EXIT_SIMULATION;
             break;
         }
-        write_row(csv, m, tout, NV_DATA_S(s.x), p, y);
+        write_row(csv, m, o, tout, NV_DATA_S(s.x), p, y);
     }
     if (o->stats)
         print_stats(&s);
@@ -722,7 +733,7 @@ static int integrate_sampled(const dy_model *m, const options *o, double *p,
             report_failure(s, &rs, flag, tcur, o->use_adams);
             break;
         }
-        write_row(csv, m, tout, x, p, y);
+        write_row(csv, m, o, tout, x, p, y);
     }
     if (s != NULL) {
         if (o->stats)
@@ -739,7 +750,7 @@ static void sample_only(const dy_model *m, const options *o, const double *p,
     long i;
     for (i = 1; i <= n; ++i) {
         double tout = i == n ? o->stop_time : (double)i * o->output_interval;
-        write_row(csv, m, tout, x0, p, y);
+        write_row(csv, m, o, tout, x0, p, y);
     }
 }
 
@@ -766,8 +777,8 @@ static int simulate(const dy_model *m, const options *o, double *p, FILE *out)
     m->start(p, x0);
     status = check_initial_state(m, x0);
     if (status == 0) {
-        dy_csv_header(&csv, "time", m->column_names, m->n_columns);
-        write_row(&csv, m, 0.0, x0, p, y);
+        dy_csv_header(&csv, "time", m->column_names, written_columns(m, o));
+        write_row(&csv, m, o, 0.0, x0, p, y);
         if (m->n_discrete > 0)
             status = integrate_sampled(m, o, p, x0, &csv, y, n);
         else if (m->n_states > 0)

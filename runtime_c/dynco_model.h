@@ -64,6 +64,10 @@ typedef struct dy_model {
     /* at the sample t = tick * base_period: computes every next value from the
      * current t, x and p first, then writes those due at this tick */
     void (*discrete_update)(double t, const double *x, double *p, long tick);
+
+    /* the first n_outputs columns are the model's top-level outputs; with
+     * --outputs-only the driver writes just those */
+    int n_outputs;
 } dy_model;
 
 /* Defined by the generated <m>_model.c. */

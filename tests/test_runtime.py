@@ -150,3 +150,12 @@ def test_generated_c_is_warning_free_with_werror(example, tmp_path):
                            str(source), "-o", str(tmp_path / "model.o")],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_outputs_only_writes_just_the_outputs(write_model):
+    path = write_model(DECAY)
+    full = simulate(path)
+    short = simulate(path, outputs_only=True)
+    assert short.names == ["half"]
+    np.testing.assert_array_equal(short.half, full.half)
+    np.testing.assert_allclose(short.half, 1.5 * np.exp(-2.0 * short.time), rtol=1e-8)

@@ -74,7 +74,7 @@ static const dy_model model = {
     .param_defaults = param_defaults, .column_names = column_names,
     .stop_time = 4.0, .rtol = 1e-8, .atol = 1e-10, .output_interval = 1e-3, .use_adams = 0,
     .dependent_params = dependent_params, .start = start, .rhs = rhs, .jac = jac,
-    .columns = columns, .state_nominal = state_nominal};
+    .columns = columns, .state_nominal = state_nominal, .n_outputs = 3};
 
 const dy_model *dynco_main_model(void)
 {
