@@ -16,6 +16,7 @@ from sympy.codegen.ast import float32, real
 
 from dynco.compiler.codegen import _environment, _Printer, c_stem
 from dynco.compiler.derive import CodeBlock, DerivedModel
+from dynco.compiler import embedded_program
 from dynco.compiler.opcount import count_operations, scaled
 from dynco.dsl.embedded_section import METHODS, REALS
 from dynco.dsl.expr import TIME, symbol
@@ -101,10 +102,6 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
                       options: EmbeddedOptions) -> EmbeddedCode:
     """`<stem>.h`, `<stem>.c`, `<stem>_host.c` and a Makefile for the embedded loop."""
     check_options(options, model.loc)
-    if getattr(model, "program", None) is not None:
-        raise DyncoError(f"{model.name} solves linear systems numerically at run time, which "
-                         "the embedded target does not support yet", model.loc,
-                         "build it for the simulation target")
     if getattr(model, "discrete", None) is not None:
         _check_sample_steps(model, options)
     return _Generator(model, output_names, options).code()
@@ -140,6 +137,8 @@ class _Generator:
         self.discrete = model.discrete.states if model.discrete is not None else []
         names.update({symbol(d.name): f"p[{len(self.params) + j}]"
                       for j, d in enumerate(self.discrete)})
+        if model.program is not None:
+            names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
         self.printer = _EmbeddedPrinter(names, single=options.real == "float")
         self._check_parameters_independent_of_inputs()
 
@@ -183,7 +182,9 @@ class _Generator:
         opts = self.options
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
-        jac = self.block(self.model.jacobian, "J[{slot}]") if opts.implicit_method else None
+        program = self._program_context()
+        jac = self.block(self.model.jacobian, "J[{slot}]") \
+            if opts.implicit_method and program is None else None
         outputs = self.block(self.output_block(), "y->{slot}")
         start = self.block(self.model.start, "x[{slot}]")
         slot = {p.name: i for i, p in enumerate(self.params)}
@@ -207,6 +208,7 @@ class _Generator:
             output_format="%.9g" if opts.real == "float" else "%.17g",
             default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
             discrete=self._discrete_context(),
+            program=program, fd=self._fd_context() if program is not None else None,
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -215,6 +217,8 @@ class _Generator:
                  "Makefile": env.get_template("embedded_makefile.j2").render(context)}
         functions = [FunctionCost("rhs", self.rhs_calls(), rhs["operations"]),
                      FunctionCost("outputs", 1, outputs["operations"])]
+        if program is not None:
+            functions = self._program_costs(program, rhs, outputs)
         if jac is not None:
             functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jac["operations"]))
         if context["discrete"] is not None:  # counted in every step: the worst case
@@ -222,7 +226,40 @@ class _Generator:
                                           context["discrete"]["update_block"]["operations"]))
         return EmbeddedCode(self.stem, files, functions, self.method_operations(),
                             input_names=[p.name for p in self.inputs],
-                            output_names=list(self.output_names))
+                            output_names=list(self.output_names),
+                            runtime=RUNTIME_HEADERS if program is None
+                            else embedded_program.RUNTIME_HEADERS)
+
+    def _program_context(self) -> dict | None:
+        if self.model.program is None:
+            return None
+        return embedded_program.program_context(
+            self.printer, self.model.program, "float" if self.options.real == "float" else "double")
+
+    def _fd_context(self) -> dict:
+        """The difference Jacobian's column groups as flat C arrays, and its increments."""
+        groups = embedded_program.fd_groups(self.model, self.implicit or list(range(self.n)))
+        columns = [c for group_columns, _ in groups for c in group_columns]
+        entries = [e for _, group_entries in groups for e in group_entries]
+        return dict(
+            groups=len(groups), columns=columns, entries=entries,
+            column_start=_offsets([len(c) for c, _ in groups]),
+            entry_start=_offsets([len(e) for _, e in groups]),
+            scale=[self.printer._number(float(s.nominal)) for s in self.model.states],
+            epsilon=embedded_program.FD_EPSILON[self.options.real])
+
+    def _program_costs(self, program: dict, rhs: dict, outputs: dict) -> list[FunctionCost]:
+        """rhs and outputs each evaluate the program; the Jacobian differences the rhs."""
+        rhs_ops = program["operations"] + rhs["operations"]
+        functions = [FunctionCost("rhs", self.rhs_calls(), rhs_ops),
+                     FunctionCost("outputs", 1, program["operations"] + outputs["operations"])]
+        if self.options.implicit_method:
+            fd = self._fd_context()
+            fabs = "fabsf" if self.options.real == "float" else "fabs"
+            jacobian = embedded_program.fd_jacobian_ops(
+                rhs_ops, self.n, fd["groups"], len(fd["columns"]), len(fd["entries"]), fabs)
+            functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jacobian))
+        return functions
 
     def _discrete_context(self) -> dict | None:
         """Start and update code of the discrete states, and their schedule in steps."""
@@ -290,6 +327,14 @@ def _lu_ops(m: int, fabs: str) -> Counter:
     return Counter({"div": triangle + m, "mul": elimination + 2 * triangle,
                     "add": elimination + 2 * triangle, fabs: 2 * triangle,
                     "compare": triangle})
+
+
+def _offsets(sizes: list[int]) -> list[int]:
+    """Start indices of consecutive runs of `sizes`, and the end."""
+    starts = [0]
+    for size in sizes:
+        starts.append(starts[-1] + size)
+    return starts
 
 
 def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:

@@ -157,6 +157,10 @@ class _Flattener:
                 {prefix + n: FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc)
                  for n, eq in clock.updates.items()},
                 clock.loc, clock.period_loc))
+        if model.blocks:
+            # linear_blocks builds flat elements from this module: imported here, not above
+            from dynco.compiler.linear_blocks import lower_blocks
+            lower_blocks(self.flat, model.blocks, prefix, rename)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
 

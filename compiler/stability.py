@@ -16,6 +16,7 @@ import sympy
 
 from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler.flatten import FlatState
+from dynco.compiler.numeric_program import numeric_jacobian
 from dynco.dsl.expr import TIME, symbol
 
 # Relative size below which a real part counts as zero: such modes neither decay nor grow.
@@ -79,6 +80,8 @@ def evaluate(block: CodeBlock, values: dict) -> dict[int, float]:
 
 
 def jacobian_at_start(model: DerivedModel) -> np.ndarray:
+    if model.program is not None:  # no analytic Jacobian: difference the program
+        return numeric_jacobian(model, start_point(model))
     n = len(model.states)
     matrix = np.zeros((n, n))
     for slot, value in evaluate(model.jacobian, start_point(model)).items():

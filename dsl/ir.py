@@ -7,6 +7,7 @@ import sympy
 
 from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.embedded_section import EmbeddedSection
+from dynco.dsl.linear_blocks import LinearBlock
 from dynco.dsl.multibody_ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
@@ -143,6 +144,8 @@ class ModelIR:
     operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
     discrete: dict[str, DiscreteClock] = field(default_factory=dict)
     """Sampled blocks (docs/model-format.md, `discrete`)."""
+    blocks: dict[str, LinearBlock] = field(default_factory=dict)
+    """Linear transfer-function and state-space blocks (dsl/linear_blocks.py)."""
 
     def discrete_states(self) -> dict[str, State]:
         """Every discrete state of every clock of this model, by local name."""
@@ -157,4 +160,5 @@ class ModelIR:
         if self.multibody is not None:
             names.update(self.multibody.signal_names())
         names.update({name: st.loc for name, st in self.discrete_states().items()})
+        names.update({b.output: b.output_loc for b in self.blocks.values()})
         return names

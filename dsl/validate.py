@@ -7,6 +7,7 @@ import sympy
 from dynco.dsl import ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
 from dynco.dsl.analysis_section import validate_analysis_sections
+from dynco.dsl.linear_blocks import validate_blocks
 from dynco.dsl.multibody_validate import validate_multibody
 from dynco.dsl.names import IDENTIFIER, check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -32,6 +33,8 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
             return kind
     if head in model.discrete_states():
         return "discrete state"
+    if any(block.output == head for block in model.blocks.values()):
+        return "block output"
     return model.multibody.member_kind(head) if model.multibody is not None else None
 
 
@@ -55,6 +58,7 @@ class _Validator:
         self.connections(model)
         validate_multibody(model, member_kind)
         self.discrete(model)
+        validate_blocks(model, self.expression)
         validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:

@@ -13,12 +13,13 @@ from dynco.dsl import ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
 from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_points
 from dynco.dsl.embedded_section import read_embedded_section
+from dynco.dsl.linear_blocks import read_blocks
 from dynco.dsl.multibody_yaml import read_multibody_section
 from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
-                  "lyapunov", "operating_points", "discrete")
+                  "lyapunov", "operating_points", "discrete", "blocks")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal")
@@ -335,6 +336,9 @@ class _Model:
                 updates[st_name] = ir.Equation(symbol(st_name), expr,
                                                f"{st_name}(k+1) = {text}", self.loc(st_key))
         return ir.DiscreteClock(name, period, states, updates, loc, self.loc(fields[key]))
+
+    def read_blocks(self, model: ir.ModelIR, node: Node) -> None:
+        model.blocks = read_blocks(self, node)
 
     def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
         exp = model.experiment
