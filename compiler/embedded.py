@@ -257,7 +257,7 @@ class _Generator:
             fd = self._fd_context()
             fabs = "fabsf" if self.options.real == "float" else "fabs"
             jacobian = embedded_program.fd_jacobian_ops(
-                rhs_ops, self.n, fd["groups"], len(fd["columns"]), len(fd["entries"]), fabs)
+                rhs_ops, fd["groups"], len(fd["columns"]), len(fd["entries"]), fabs)
             functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jacobian))
         return functions
 

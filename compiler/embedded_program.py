@@ -119,7 +119,7 @@ def rhs_dependencies(model: DerivedModel) -> list[set[int]]:
     return rows
 
 
-def fd_jacobian_ops(rhs_ops: Counter, n: int, groups: int, columns: int, entries: int,
+def fd_jacobian_ops(rhs_ops: Counter, groups: int, columns: int, entries: int,
                     fabs: str) -> Counter:
     """dy_fd_jacobian: groups + 1 right-hand sides and the difference quotients."""
     ops = scaled(rhs_ops, groups + 1)
