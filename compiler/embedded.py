@@ -183,6 +183,7 @@ class _Generator:
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
+        headers = RUNTIME_HEADERS if program is None else embedded_program.RUNTIME_HEADERS
         jac = self.block(self.model.jacobian, "J[{slot}]") \
             if opts.implicit_method and program is None else None
         outputs = self.block(self.output_block(), "y->{slot}")
@@ -209,6 +210,7 @@ class _Generator:
             default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
             discrete=self._discrete_context(),
             program=program, fd=self._fd_context() if program is not None else None,
+            runtime_headers=" ".join(headers),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -227,8 +229,7 @@ class _Generator:
         return EmbeddedCode(self.stem, files, functions, self.method_operations(),
                             input_names=[p.name for p in self.inputs],
                             output_names=list(self.output_names),
-                            runtime=RUNTIME_HEADERS if program is None
-                            else embedded_program.RUNTIME_HEADERS)
+                            runtime=headers)
 
     def _program_context(self) -> dict | None:
         if self.model.program is None:
