@@ -27,6 +27,9 @@ from dynco.dsl.source import DyncoError
 _SEED = 20240
 _NEAR_ZERO = 1e-9
 """Sampled points where V is below this fraction of its largest sampled value are skipped."""
+EXACT_LIMIT = 10000
+"""dV/dt with more operations than this is sampled: the exact identity would take hours
+(the two-link Dawson-Qu-Bridges loop, 44k operations, did not finish in 15 minutes)."""
 
 
 @dataclass
@@ -38,6 +41,8 @@ class SampledCheck:
     v_positive: bool
     dv_negative: bool
     worst_point: dict[str, float]
+    too_large: int | None = None
+    """The size of dV/dt (operations) when it was sampled for exceeding EXACT_LIMIT."""
 
 
 @dataclass
@@ -103,9 +108,13 @@ def check_certificate(loop: ClosedLoop, section: LyapunovSection,
             loop.in_free_parameters(section.decay.expr.xreplace(constants))))
     W = quadratic_form_matrix(v_rho, rho) if rho else None
     variables = set(loop.states) | {TIME}
-    N = fit_quadratic_form(-dv, coordinate_exprs, variables) if W is not None else None
+    size = sympy.count_ops(dv)
+    exact_feasible = W is not None and size <= EXACT_LIMIT
+    N = fit_quadratic_form(-dv, coordinate_exprs, variables) if exact_feasible else None
     if N is None:
         certificate.sampled = _sample(loop, section, v_x, dv, values)
+        if W is not None and not exact_feasible:
+            certificate.sampled.too_large = size
         if not certificate.sampled.v_positive:
             raise DyncoError(f"V is not positive on the sampled region: V = "
                              f"{certificate.sampled.min_v:.4g} at {_point_text(certificate.sampled)}",

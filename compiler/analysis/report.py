@@ -120,7 +120,7 @@ def _certificate_json(cert) -> dict:
             "region": {k: list(v) for k, v in sampled.region.items()},
             "samples": sampled.samples, "min_V": sampled.min_v, "max_dV_dt": sampled.max_dv,
             "V_positive": sampled.v_positive, "dV_dt_negative": sampled.dv_negative,
-            "worst_point": sampled.worst_point}}
+            "worst_point": sampled.worst_point, "too_large": sampled.too_large}}
 
 
 def _minus_form(cert) -> sympy.Expr:
@@ -306,7 +306,9 @@ def _sampled_text(check) -> list[str]:
     box = ", ".join(f"{k} in [{a:g}, {b:g}]" for k, (a, b) in check.region.items())
     point = ", ".join(f"{k} = {v:.4g}" for k, v in check.worst_point.items())
     verdict = "holds" if check.v_positive and check.dv_negative else "FAILS"
-    return [f"  not a quadratic form: SAMPLED, NOT PROVEN ({check.samples} points, {box})",
+    why = (f"dV/dt too large for the exact identity ({check.too_large} operations)"
+           if check.too_large else "not a quadratic form")
+    return [f"  {why}: SAMPLED, NOT PROVEN ({check.samples} points, {box})",
             f"  min V = {check.min_v:.6g}; max dV/dt away from V = 0: {check.max_dv:.6g}",
             f"  V > 0 and dV/dt < 0 on the samples: {verdict} (worst point: {point})"]
 
