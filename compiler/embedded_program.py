@@ -17,7 +17,7 @@ from dynco.compiler.derive_program import Program, SolveStep
 from dynco.compiler.opcount import count_operations, scaled
 from dynco.dsl.expr import symbol
 
-RUNTIME_HEADERS = ("dy_embedded.h", "dy_embedded_program.h")
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_embedded_program.h", "dy_dense_solve.h")
 # sqrt of the precision's machine epsilon: the usual forward-difference increment
 FD_EPSILON = {"double": "1.4901161193847656e-08", "float": "3.4526698e-04f"}
 
