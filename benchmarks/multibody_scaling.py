@@ -18,9 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from dynco.compiler.build import C_FLAGS, runtime_dir
-from dynco.compiler.codegen import generate
-from dynco.compiler.derive import derive
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler.pipeline import run
+from dynco.compiler.targets.simulation import generate
 from dynco.dsl import Model
 
 LENGTH, MASS, INERTIA, CALLS = 0.5, 1.0, 0.02, 200_000
@@ -63,7 +62,7 @@ def chain(n: int) -> Model:
 
 def time_dynco(n: int, work: Path) -> dict[str, float]:
     started = time.perf_counter()
-    derived = derive(to_ode(chain(n).build())[1])
+    derived = run(chain(n)).derived
     derived_at = time.perf_counter()
     code = generate(derived)
     generated_at = time.perf_counter()

@@ -65,24 +65,17 @@ def build_model(model, progress: Progress | None = None) -> Path:
         hit = cache.lookup(path, TARGET)
         if hit is not None:
             return hit
-    from dynco.compiler.pipeline import to_simulation_code
+    from dynco.compiler.pipeline import read, run
+    from dynco.compiler.targets.simulation import generate
     started = _time.perf_counter()
-    model_ir = _load(model)
+    model_ir = read(model)
     say(f"deriving {model_ir.name}")
-    code = to_simulation_code(model_ir)
+    code = run(model_ir, target=generate).code
     say(f"compiling {code.stem} ({_time.perf_counter() - started:.2f} s to derive)")
     executable = build_executable(code.stem, code.files, code.runtime)
     if model_ir.sources and isinstance(model, (str, os.PathLike)):
         cache.record(model, TARGET, model_ir.sources, executable)
     return executable
-
-
-def _load(model):
-    from dynco.dsl.builder import Model
-    from dynco.dsl.yaml_front import load_model_file
-    if isinstance(model, Model):
-        return model.build()
-    return load_model_file(model)
 
 
 def run_arguments(stop_time: float | None = None, params: dict | None = None,

@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from dynco.compiler.embedded_cli import add_embedded_arguments, build_embedded_command
+from dynco.compiler.targets.embedded.cli import add_embedded_arguments, build_embedded_command
 from dynco.dsl.source import DyncoError
 
 EXIT_USER_ERROR = 2
@@ -95,9 +95,9 @@ def _progress(message: str) -> None:
 
 
 def _check(args) -> int:
-    from dynco.compiler.pipeline import to_ode
-    from dynco.dsl.yaml_front import load_model_file
-    flat, ode = to_ode(load_model_file(args.model))
+    from dynco.compiler.pipeline import run
+    products = run(args.model, through="structure")
+    flat, ode = products.flat, products.system
     free = [p for p in ode.parameters if p.free]
     print(f"model {flat.name}: {len(ode.states)} states, {len(flat.equations)} equations, "
           f"{len(flat.variables)} variables, {len(free)} parameters "
@@ -147,9 +147,8 @@ def _analyze(args) -> int:
 
     from dynco.compiler.analysis import AnalysisRequest, analyse
     from dynco.compiler.analysis.report import to_json, to_text
-    from dynco.compiler.pipeline import to_ode
-    from dynco.dsl.yaml_front import load_model_file
-    _, ode = to_ode(load_model_file(args.model))
+    from dynco.compiler.pipeline import run
+    ode = run(args.model, through="structure").system
     chosen = args.linearise or args.stability_limit or args.auto or args.regressor or args.lyapunov
     request = AnalysisRequest(
         overrides=dict(_param(text) for text in args.param), operating_point=args.at,

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from dynco.compiler.flatten import FlatEquation, FlatModel, FlatVariable
-from dynco.compiler.linear_system import CHOLESKY, LU, LinearSystem
+from dynco.compiler.ir.flat import FlatEquation, FlatModel, FlatVariable
+from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
 from dynco.dsl import multibody_ir as mb
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc

@@ -1,23 +1,60 @@
-"""The pipeline, stage after stage: ModelIR -> ... -> C sources for a target."""
+"""The pipeline: the one place where phases are chained (docs/architecture.md).
+
+Every front door (the CLI, the Python API, the embedded target, `dynco analyze`) calls
+`run`; no other module calls two phases in a row.
+"""
 from __future__ import annotations
 
-from dynco.compiler.codegen import GeneratedCode, generate
-from dynco.compiler.derive import derive
-from dynco.compiler.flatten import FlatModel, flatten
+import os
+from dataclasses import dataclass
+from typing import Callable, Literal
+
+from dynco.compiler.ir.code import DerivedModel
+from dynco.compiler.ir.flat import FlatModel
+from dynco.compiler.ir.system import OdeSystem
 from dynco.compiler.mechanics import equations_of_motion
-from dynco.compiler.structure import OdeSystem, analyse_structure
-from dynco.compiler.units import check_units
+from dynco.compiler.phases.derive import derive
+from dynco.compiler.phases.flatten import flatten
+from dynco.compiler.phases.structure import analyse_structure
+from dynco.compiler.phases.units import check_units
+from dynco.dsl.builder import Model
 from dynco.dsl.ir import ModelIR
 from dynco.dsl.validate import validate
+from dynco.dsl.yaml_front import load_model_file
+
+ModelSource = str | os.PathLike | Model | ModelIR
+"""A model file, a Python DSL model, or a model already read."""
 
 
-def to_ode(model: ModelIR) -> tuple[FlatModel, OdeSystem]:
-    """Validate, flatten, check units, derive the equations of motion, solve the structure."""
-    flat = equations_of_motion(check_units(flatten(validate(model))))
-    return flat, analyse_structure(flat)
+@dataclass
+class Products:
+    """What one run produced, in pipeline order; `derived` and `code` only when asked for."""
+
+    model: ModelIR
+    flat: FlatModel
+    system: OdeSystem
+    derived: DerivedModel | None = None
+    code: object | None = None
+    """What the target generated from `derived` (GeneratedCode, EmbeddedCode)."""
 
 
-def to_simulation_code(model: ModelIR) -> GeneratedCode:
-    """The C sources of the CVODE simulation target."""
-    _, ode = to_ode(model)
-    return generate(derive(ode))
+def read(source: ModelSource) -> ModelIR:
+    """The model as read from a file or built by the Python DSL."""
+    if isinstance(source, ModelIR):
+        return source
+    if isinstance(source, Model):
+        return source.build()
+    return load_model_file(source)
+
+
+def run(source: ModelSource, through: Literal["structure", "derive"] = "derive",
+        target: Callable[[DerivedModel], object] | None = None) -> Products:
+    """Validate, flatten, check units, derive the equations of motion, solve the structure,
+    then (through="derive") derive the code blocks and hand them to `target`."""
+    model = validate(read(source))
+    flat = equations_of_motion(check_units(flatten(model)))
+    system = analyse_structure(flat)
+    if through == "structure":
+        return Products(model, flat, system)
+    derived = derive(system)
+    return Products(model, flat, system, derived, target(derived) if target else None)

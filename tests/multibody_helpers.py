@@ -4,14 +4,14 @@ from __future__ import annotations
 import numpy as np
 import sympy
 
-from dynco.compiler.linear_system import CHOLESKY
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler.ir.linear_system import CHOLESKY
+from dynco.compiler.pipeline import run
 from dynco.dsl.expr import symbol
 
 
 def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """dynco's mass matrix and generalized forces at `state` (parameters at defaults)."""
-    _, ode = to_ode(model_ir)
+    ode = run(model_ir, through="structure").system
     env: dict[sympy.Symbol, sympy.Expr] = {}
     for par in ode.parameters:
         env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))

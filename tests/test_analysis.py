@@ -10,10 +10,9 @@ import sympy
 from dynco.compiler.analysis import AnalysisRequest, analyse
 from dynco.compiler.analysis.report import SCHEMA, to_json
 from dynco.compiler.cli import main
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler import pipeline
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError
-from dynco.dsl.yaml_front import load_model_file
 from tests.conftest import EXAMPLES, MODELS
 
 M, B, A, V, BETA, KC, KQ = 128.7, 162.73, 1.075e-3, 0.874e-3, 1.4e8, 2.5e-12, 0.76
@@ -24,7 +23,7 @@ GAIN = 4 * BETA * A * KQ / (V * M)
 
 
 def run(path, **request) -> dict:
-    _, ode = to_ode(load_model_file(path))
+    ode = pipeline.run(path, through="structure").system
     return to_json(analyse(ode, AnalysisRequest(**request)))
 
 
@@ -67,7 +66,8 @@ def test_pd_limit_of_the_derivative_gain():
 
 
 def test_rotor_pair_linearisation_is_symbolic():
-    _, ode = to_ode(load_model_file(MODELS / "maglev" / "rotor_electromagnet_pair.yaml"))
+    ode = pipeline.run(MODELS / "maglev" / "rotor_electromagnet_pair.yaml",
+                       through="structure").system
     report = analyse(ode, AnalysisRequest())
     Km, I, Mr, x0 = (symbol(n) for n in ("Km", "I", "Mr", "x0"))
     A_sym, B_sym = report.linearisation.symbolic["A"], report.linearisation.symbolic["B"]
@@ -141,6 +141,6 @@ def test_no_equilibrium_is_refused_with_a_location(write_model, capsys):
 
 
 def test_unknown_stability_parameter_lists_the_parameters():
-    _, ode = to_ode(load_model_file(EXAMPLES / "hydraulic" / "p_polynomial.yaml"))
+    ode = pipeline.run(EXAMPLES / "hydraulic" / "p_polynomial.yaml", through="structure").system
     with pytest.raises(DyncoError, match="no parameter 'Q'"):
         analyse(ode, AnalysisRequest(stability_parameter="Q"))

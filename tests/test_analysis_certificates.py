@@ -8,9 +8,8 @@ import sympy
 from dynco.compiler import simulate
 from dynco.compiler.analysis import AnalysisRequest, analyse
 from dynco.compiler.cli import main
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler.pipeline import run
 from dynco.dsl.expr import symbol
-from dynco.dsl.yaml_front import load_model_file
 from tests.conftest import EXAMPLES, MODELS
 
 CASCADE = MODELS / "hydraulic" / "cascade_certificate.yaml"
@@ -20,7 +19,7 @@ A_PISTON, B_FRICTION, KD = 1.075e-3, 162.73, 5000.0
 
 
 def certificate(path, **overrides):
-    _, ode = to_ode(load_model_file(path))
+    ode = run(path, through="structure").system
     request = AnalysisRequest(overrides=overrides, linearise=False, certificate=True)
     return analyse(ode, request).certificate
 
@@ -98,7 +97,7 @@ def test_chen_dV_and_the_lyapunov_equation():
 
 
 def test_chen_auto_lyapunov_solves_the_design_equation():
-    _, ode = to_ode(load_model_file(CHEN))
+    ode = run(CHEN, through="structure").system
     report = analyse(ode, AnalysisRequest(overrides={"gamma": 0}, auto_lyapunov=True))
     auto, A = report.auto_lyapunov, report.linearisation.A
     np.testing.assert_allclose(A.T @ auto.P + auto.P @ A, -auto.Q, atol=1e-12)

@@ -18,9 +18,8 @@ from dynco.compiler.analysis.conditions import (definiteness_conditions, diagona
 from dynco.compiler.analysis.quadratic_form import quadratic_form_matrix
 from dynco.compiler.analysis.system import closed_loop
 from dynco.compiler.cli import main
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler.pipeline import run
 from dynco.dsl.expr import TIME, symbol
-from dynco.dsl.yaml_front import load_model_file
 from tests.conftest import MODELS
 
 ROBOTS = MODELS / "robots"
@@ -38,7 +37,7 @@ def names(*text):
 
 @pytest.fixture(scope="module")
 def report():
-    _, ode = to_ode(load_model_file(TWO_LINK))
+    ode = run(TWO_LINK, through="structure").system
     return analyse(ode, AnalysisRequest(linearise=False, certificate=True))
 
 
@@ -147,7 +146,7 @@ def test_written_out_derivatives_match_sympy(report, value, claimed):
 
 
 def test_arm_is_lagranges_equations_of_two_rods():
-    loop = closed_loop(to_ode(load_model_file(ARM))[1])
+    loop = closed_loop(run(ARM, through="structure").system)
     q1, w1, q2, w2, qm1, qm2 = names("q1", "w1", "q2", "w2", "qm1", "qm2")
     t = sympy.Symbol("t")
     th1, th2 = sympy.Function("th1")(t), sympy.Function("th2")(t)

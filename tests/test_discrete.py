@@ -9,7 +9,7 @@ import pytest
 
 from dynco.compiler import build_model, simulate
 from dynco.compiler.api import read_csv
-from dynco.compiler.embedded_target import build_embedded
+from dynco.compiler.targets.embedded.build import build_embedded
 from dynco.dsl.source import DyncoError
 
 COUNTER = """

@@ -11,7 +11,7 @@ import pytest
 
 from dynco.compiler.api import read_csv
 from dynco.compiler.cli import main
-from dynco.compiler.embedded_target import build_embedded
+from dynco.compiler.targets.embedded.build import build_embedded
 from dynco.dsl.source import DyncoError
 
 FORCED_AND_OSCILLATOR = """

@@ -10,8 +10,8 @@ import pytest
 
 from dynco.compiler import build_model, simulate
 from dynco.compiler.api import read_csv
-from dynco.compiler.embedded_target import build_embedded
-from dynco.compiler.linear_blocks import block_matrices
+from dynco.compiler.targets.embedded.build import build_embedded
+from dynco.compiler.phases.blocks import block_matrices
 from dynco.dsl.source import DyncoError
 from dynco.dsl.yaml_front import load_model_file
 from tests.test_discrete import sampled_p_loop

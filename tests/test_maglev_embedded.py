@@ -9,11 +9,9 @@ import pytest
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
-from dynco.compiler.derive import derive
-from dynco.compiler.embedded_target import build_embedded
-from dynco.compiler.pipeline import to_ode
-from dynco.compiler.stability import jacobian_at_start
-from dynco.dsl.yaml_front import load_model_file
+from dynco.compiler.targets.embedded.build import build_embedded
+from dynco.compiler import pipeline
+from dynco.compiler.targets.embedded.stability import jacobian_at_start
 from tests.conftest import EXAMPLES, MODELS
 
 MU0, A, C, N = 4 * math.pi * 1e-7, 0.03, 0.06, 1300
@@ -48,8 +46,7 @@ def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
       - magnet.z -> ctrl.gap
       - ctrl.Ve -> magnet.Ve
     """)
-    _, ode = to_ode(load_model_file(path))
-    computed = jacobian_at_start(derive(ode))
+    computed = jacobian_at_start(pipeline.run(path).derived)
     # states z, v, i, zf; F = k1 (i/z)^2, Ve = Ve0 + kp (z - z0) + kd (z - zf)/Tf
     dF_dz, dF_di = -2 * K1 * I0**2 / Z0**3, 2 * K1 * I0 / Z0**2
     dVe_dz, dVe_dzf = KP + KD / TF, -KD / TF

@@ -15,11 +15,9 @@ import yaml
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
-from dynco.compiler.derive import derive
-from dynco.compiler.embedded_target import build_embedded
-from dynco.compiler.pipeline import to_ode
-from dynco.compiler.stability import jacobian_at_start
-from dynco.dsl.yaml_front import load_model_file
+from dynco.compiler.targets.embedded.build import build_embedded
+from dynco.compiler.pipeline import run
+from dynco.compiler.targets.embedded.stability import jacobian_at_start
 from tests.conftest import EXAMPLES, MODELS
 
 TS = 1 / 3000
@@ -201,8 +199,7 @@ SISO_LOOPS = [("rough", "beam_rough_3khz", 4), ("n3", "beam_n3_3khz", 2),
 
 
 def plant_jacobian(path):
-    _, ode = to_ode(load_model_file(path))
-    return jacobian_at_start(derive(ode))
+    return jacobian_at_start(run(path).derived)
 
 
 def linearise(write_model, stem, inp, out):
@@ -221,8 +218,7 @@ def linearise(write_model, stem, inp, out):
       - der(held) = 0
       - der(area) = plant.{out}
     """)
-    _, ode = to_ode(load_model_file(path))
-    derived = derive(ode)
+    derived = run(path).derived
     J = jacobian_at_start(derived)
     names = [s.name for s in derived.states]
     x = [k for k, n in enumerate(names) if n.startswith("plant.")]

@@ -4,8 +4,9 @@ from __future__ import annotations
 import pytest
 
 from dynco.compiler import simulate
-from dynco.compiler.pipeline import to_simulation_code
-from dynco.dsl import DyncoError, Model, der, load_model_file
+from dynco.compiler.pipeline import run
+from dynco.compiler.targets.simulation import generate
+from dynco.dsl import DyncoError, Model, der
 from tests.conftest import MODELS
 
 
@@ -31,8 +32,8 @@ def hydraulic_actuator() -> Model:
 
 
 def test_yaml_and_python_generate_identical_c():
-    from_yaml = to_simulation_code(load_model_file(MODELS / "hydraulic" / "actuator.yaml"))
-    from_python = to_simulation_code(hydraulic_actuator().build())
+    from_yaml = run(MODELS / "hydraulic" / "actuator.yaml", target=generate).code
+    from_python = run(hydraulic_actuator(), target=generate).code
     assert from_python.files == from_yaml.files
 
 

@@ -138,9 +138,9 @@ def test_changed_component_file_invalidates_the_cache(write_model):
                          ids=lambda p: p.stem)
 def test_generated_c_is_warning_free_with_werror(example, tmp_path):
     from dynco.compiler.build import find_sundials
-    from dynco.compiler.pipeline import to_simulation_code
-    from dynco.dsl import load_model_file
-    code = to_simulation_code(load_model_file(example))
+    from dynco.compiler.pipeline import run
+    from dynco.compiler.targets.simulation import generate
+    code = run(example, target=generate).code
     for name, text in code.files.items():
         (tmp_path / name).write_text(text)
     source = tmp_path / f"{code.stem}_model.c"

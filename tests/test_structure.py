@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from dynco.compiler import simulate
-from dynco.compiler.pipeline import to_ode
-from dynco.dsl import load_model_file
+from dynco.compiler.pipeline import run
 
 COUPLED = """
 model: Coupled
@@ -46,7 +45,7 @@ def test_implicit_derivatives_and_solved_variables(write_model):
 
 
 def test_assignments_come_in_evaluation_order(write_model):
-    _, ode = to_ode(load_model_file(write_model(COUPLED)))
+    ode = run(write_model(COUPLED), through="structure").system
     order = [sym.name for sym, _ in ode.assignments]
     assert order.index("s") < order.index("w")
     assert {"der(x)", "der(y)"} <= set(order)

@@ -11,7 +11,7 @@ from dynco.compiler.analysis.linearise import Linearisation, linearise
 from dynco.compiler.analysis.regressor import RegressorRow, regressor
 from dynco.compiler.analysis.stability_limit import StabilityLimit, stability_limit
 from dynco.compiler.analysis.system import ClosedLoop, closed_loop
-from dynco.compiler.structure import OdeSystem
+from dynco.compiler.ir.system import OdeSystem
 from dynco.dsl.source import DyncoError
 
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import sympy
 
 from dynco.compiler.analysis.system import ClosedLoop, resolve_parameter
-from dynco.compiler.flatten import FlatEquation
+from dynco.compiler.ir.flat import FlatEquation
 from dynco.dsl.expr import der, symbol
 
 

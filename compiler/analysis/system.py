@@ -5,8 +5,8 @@ from dataclasses import dataclass
 
 import sympy
 
-from dynco.compiler.linear_system import CHOLESKY, LinearSystem
-from dynco.compiler.structure import OdeSystem, derivative_symbol
+from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
+from dynco.compiler.ir.system import OdeSystem, derivative_symbol
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 

@@ -7,27 +7,12 @@ due states at once from the values just before the sample.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-import sympy
-
-from dynco.compiler.flatten import FlatModel, FlatState
+from dynco.compiler.ir.flat import FlatModel
+from dynco.compiler.ir.system import DiscreteSchedule
 from dynco.dsl.source import DyncoError, SourceLoc
 
 MULTIPLE_TOLERANCE = 1e-9
 """Relative slack when checking that a period is an integer multiple of the base."""
-
-
-@dataclass
-class DiscreteSchedule:
-    base_period: float
-    states: list[FlatState]
-    every: list[int]
-    """Per state: base periods between its updates."""
-    updates: list[sympy.Expr]
-    """Per state: its next value, in terms of the current values."""
-    loc: SourceLoc
-    """Where the first discrete block is declared."""
 
 
 def schedule(flat: FlatModel) -> DiscreteSchedule | None:

@@ -8,8 +8,8 @@ import jinja2
 import sympy
 from sympy.printing.c import C99CodePrinter
 
-from dynco.compiler.derive import CodeBlock, DerivedModel
-from dynco.compiler.derive_program import Program, SolveStep
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.code import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
 RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c", "dy_linalg.c")

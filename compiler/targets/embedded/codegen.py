@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 import sympy
 from sympy.codegen.ast import float32, real
 
-from dynco.compiler.codegen import _environment, _Printer, c_stem
-from dynco.compiler.derive import CodeBlock, DerivedModel
-from dynco.compiler import embedded_program
-from dynco.compiler.opcount import count_operations, scaled
+from dynco.compiler.targets.simulation import _environment, _Printer, c_stem
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.targets.embedded import program as embedded_program
+from dynco.compiler.targets.embedded.opcount import count_operations, scaled
 from dynco.dsl.embedded_section import METHODS, REALS
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_identifier

@@ -1,7 +1,7 @@
 """A program model's right-hand side as a Python function, and its numeric Jacobian.
 
 Models that solve linear systems at run time (multibody: M z' = Q) have no analytic
-Jacobian (compiler.derive_program), so the step-stability check linearises them by
+Jacobian (compiler.phases.derive.program), so the step-stability check linearises them by
 differencing this function: the same straight-line program as the generated C, printed
 as Python, with numpy solving the systems.
 """
@@ -14,8 +14,8 @@ import numpy as np
 import sympy
 from sympy.printing.pycode import PythonCodePrinter
 
-from dynco.compiler.derive import CodeBlock, DerivedModel
-from dynco.compiler.derive_program import Program, SolveStep
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.code import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
 Rhs = Callable[[float, np.ndarray, np.ndarray], np.ndarray]

@@ -7,44 +7,12 @@ so nothing is expanded; common subexpressions are shared within each step.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy
 
-from dynco.compiler.derive import CodeBlock, shared_subexpressions
-from dynco.compiler.linear_system import CHOLESKY, LinearSystem
-from dynco.compiler.structure import OdeSystem, derivative_symbol
-
-
-@dataclass
-class SolveStep:
-    """Fill A (row-major, zeroed first) and b from `entries`, solve, store the solution.
-
-    Slots of `entries`: row * n + col for A, n * n + i for b[i].
-    """
-
-    system: LinearSystem
-    entries: CodeBlock
-    solution: list[int]
-    """The value slot of each unknown."""
-
-    @property
-    def cholesky(self) -> bool:
-        return self.system.method == CHOLESKY
-
-
-@dataclass
-class AssignStep:
-    statements: list[tuple[sympy.Symbol | int, sympy.Expr]]
-    """In order of need: a shared temporary (a symbol) or a value slot, and its value."""
-
-
-@dataclass
-class Program:
-    n_values: int
-    steps: list[AssignStep | SolveStep]
-    slots: dict[sympy.Symbol, int]
-    """The value slot of every assigned symbol and every unknown of a system."""
+from dynco.compiler.ir.code import AssignStep, CodeBlock, Program, SolveStep
+from dynco.compiler.ir.linear_system import LinearSystem
+from dynco.compiler.ir.system import OdeSystem, derivative_symbol
+from dynco.compiler.phases.derive.cse import shared_subexpressions
 
 
 def program_blocks(ode: OdeSystem) -> tuple[CodeBlock, CodeBlock, CodeBlock, Program]:

@@ -23,7 +23,7 @@ def add_embedded_arguments(build: argparse.ArgumentParser) -> None:
 
 
 def build_embedded_command(args, progress) -> int:
-    from dynco.compiler.embedded_target import build_embedded
+    from dynco.compiler.targets.embedded.build import build_embedded
     from dynco.dsl.expr import evaluate_constant
     from dynco.dsl.source import SourceLoc
     dt = evaluate_constant(args.dt, SourceLoc("--dt")) if args.dt is not None else None

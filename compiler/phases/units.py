@@ -9,13 +9,14 @@ Symbols without a declared unit take whatever unit they need.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from fractions import Fraction
 from functools import lru_cache
 
 import pint
 import sympy
 
-from dynco.compiler.flatten import FlatModel
+from dynco.compiler.ir.flat import FlatModel
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -36,16 +37,13 @@ def _registry() -> pint.UnitRegistry:
 
 
 def check_units(flat: FlatModel) -> FlatModel:
-    """Raise a located DyncoError on any dimension mismatch; values become SI."""
+    """Raise a located DyncoError on any dimension mismatch; return the model in SI."""
     dims = {TIME.name: (("[time]", Fraction(1)),)}
-    tables = (flat.parameters, flat.states, flat.variables, flat.outputs,
-              *(clock.states for clock in flat.discrete))
-    for table in tables:
-        for item in table.values():
-            if item.unit is not None:
-                dims[item.name], factor = parse_unit(item.unit, item.loc)
-                if factor != 1.0:
-                    _to_si(item, factor, dims[item.name])
+    flat = replace(flat, parameters=_in_si(flat.parameters, dims),
+                   states=_in_si(flat.states, dims), variables=_in_si(flat.variables, dims),
+                   outputs=_in_si(flat.outputs, dims),
+                   discrete=[replace(clock, states=_in_si(clock.states, dims))
+                             for clock in flat.discrete])
     checker = _Checker(dims)
     for eq in flat.equations:
         checker.equal(eq.lhs, eq.rhs, f"equation `{eq.text}`", eq.loc)
@@ -81,15 +79,28 @@ def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
     return dim, float(base.magnitude)
 
 
-def _to_si(item, factor: float, dim: Dim) -> None:
-    """Scale a numeric value or start value to SI; the flat model's unit becomes SI too."""
-    item.unit = describe(dim) if dim else "1"
+def _in_si(table: dict, dims: dict[str, Dim]) -> dict:
+    """The table with each declared unit parsed into `dims` and its item converted to SI."""
+    converted = {}
+    for key, item in table.items():
+        if item.unit is not None:
+            dims[item.name], factor = parse_unit(item.unit, item.loc)
+            if factor != 1.0:
+                item = _to_si(item, factor, dims[item.name])
+        converted[key] = item
+    return converted
+
+
+def _to_si(item, factor: float, dim: Dim):
+    """A copy with a numeric value or start value scaled to SI, and the unit in SI."""
+    changes = {"unit": describe(dim) if dim else "1"}
     if hasattr(item, "nominal"):
-        item.nominal *= factor
+        changes["nominal"] = item.nominal * factor
     for attr in ("value", "start"):
         value = getattr(item, attr, None)
         if value is not None and not value.free_symbols:
-            setattr(item, attr, sympy.Float(float(value) * factor, 17))
+            changes[attr] = sympy.Float(float(value) * factor, 17)
+    return replace(item, **changes)
 
 
 def describe(dim: Dim) -> str:

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from dynco.compiler.derive import CodeBlock, DerivedModel
-from dynco.compiler.flatten import FlatState
-from dynco.compiler.numeric_program import numeric_jacobian
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.flat import FlatState
+from dynco.compiler.targets.embedded.numeric_program import numeric_jacobian
 from dynco.dsl.expr import TIME, symbol
 
 # Relative size below which a real part counts as zero: such modes neither decay nor grow.

@@ -10,9 +10,11 @@ from pathlib import Path
 from typing import Callable
 
 from dynco.compiler.build import build_embedded_host, runtime_dir
-from dynco.compiler.embedded import EmbeddedCode, EmbeddedOptions, check_options, \
+from dynco.compiler.ir.code import DerivedModel
+from dynco.compiler.pipeline import read, run
+from dynco.compiler.targets.embedded.codegen import EmbeddedCode, EmbeddedOptions, check_options, \
     generate_embedded
-from dynco.compiler.stability import StabilityReport, check_step_stability
+from dynco.compiler.targets.embedded.stability import StabilityReport, check_step_stability
 from dynco.dsl.source import DyncoError
 
 Progress = Callable[[str], None]
@@ -59,15 +61,11 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     """Generate the embedded loop of `model` (a file path or a dsl.Model) into out_dir,
     compile its host harness, and write the cost report. `given`: method, dt, real,
     newton_iterations, implicit, strict (None or absent: from the model or default)."""
-    from dynco.compiler.api import _load
-    from dynco.compiler.derive import derive
-    from dynco.compiler.pipeline import to_ode
     say = progress or (lambda _msg: None)
-    model_ir = _load(model)
+    model_ir = read(model)
     options = resolve_options(model_ir, **given)
-    flat, ode = to_ode(model_ir)
-    derived = derive(ode)
-    code = generate_embedded(derived, list(flat.outputs), options)
+    products = run(model_ir, target=embedded_target(options))
+    derived, code = products.derived, products.code
     implicit = _implicit_indices(derived, options)
     stability = check_step_stability(derived, options.method, options.dt, implicit)
     _report_stability(stability, options, say)
@@ -86,6 +84,12 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     (out_dir / f"{code.stem}_cost.json").write_text(json.dumps(cost, indent=2) + "\n")
     (out_dir / f"{code.stem}_cost.txt").write_text(cost_text(cost))
     return EmbeddedBuild(out_dir, code, options, stability, host, cost)
+
+
+def embedded_target(options: EmbeddedOptions) -> Callable[[DerivedModel], EmbeddedCode]:
+    """The pipeline's last step for the embedded loop: C from the derived model."""
+    return lambda derived: generate_embedded(
+        derived, derived.column_names[:derived.n_outputs], options)
 
 
 def _implicit_indices(derived, options: EmbeddedOptions) -> list[int] | None:

@@ -12,7 +12,7 @@ import numpy as np
 import sympy
 from scipy.signal import cont2discrete
 
-from dynco.compiler.flatten import FlatClock, FlatEquation, FlatModel, FlatState, FlatVariable
+from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatState, FlatVariable
 from dynco.dsl.expr import der, symbol
 from dynco.dsl.linear_blocks import LinearBlock, StateSpace, TransferFunction
 

@@ -1,7 +1,7 @@
 """The embedded target for models that solve linear systems at run time (multibody).
 
 The generated `evaluate()` is the simulation target's straight-line program
-(compiler.derive_program) in the loop's precision, with the dense solves of
+(compiler.phases.derive.program) in the loop's precision, with the dense solves of
 runtime_c/dy_embedded_program.h; rhs and outputs call it. Such models have no analytic
 Jacobian, so the implicit methods get forward differences in the columns they read.
 """
@@ -12,9 +12,9 @@ from collections import Counter
 
 import sympy
 
-from dynco.compiler.derive import DerivedModel
-from dynco.compiler.derive_program import Program, SolveStep
-from dynco.compiler.opcount import count_operations, scaled
+from dynco.compiler.ir.code import DerivedModel
+from dynco.compiler.ir.code import Program, SolveStep
+from dynco.compiler.targets.embedded.opcount import count_operations, scaled
 from dynco.dsl.expr import symbol
 
 RUNTIME_HEADERS = ("dy_embedded.h", "dy_embedded_program.h", "dy_dense_solve.h")

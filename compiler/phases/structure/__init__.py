@@ -8,57 +8,21 @@ defined variables is an algebraic loop and an error.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 
 import networkx as nx
 import sympy
 from networkx.algorithms import bipartite
 from sympy.solvers.solveset import NonlinearError
 
-from dynco.compiler.discrete import DiscreteSchedule, schedule
-from dynco.compiler.flatten import FlatEquation, FlatModel, FlatParameter, FlatState
-from dynco.compiler.linear_system import LinearSystem
-from dynco.dsl import ir
-from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
+from dynco.compiler.ir.flat import FlatModel, FlatParameter
+from dynco.compiler.ir.linear_system import LinearSystem
+from dynco.compiler.ir.system import OdeSystem, derivative_symbol
+from dynco.compiler.phases.structure.discrete import schedule
 from dynco.dsl.expr import der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 
 MAX_LINEAR_BLOCK = 12
-
-
-@dataclass
-class OdeSystem:
-    """x' = f(t, x, p): assignments evaluated in order give every derivative."""
-
-    name: str
-    doc: str
-    loc: SourceLoc
-    states: list[FlatState]
-    parameters: list[FlatParameter]
-    """Free parameters first (declaration order), then dependent ones in evaluation order."""
-    assignments: list[tuple[sympy.Symbol, sympy.Expr]]
-    derivatives: list[sympy.Symbol]
-    """The symbol that holds der(x) for each state, in state order."""
-    columns: list[tuple[str, sympy.Expr]]
-    """Top-level outputs, states, then written-out variables, as CSV columns."""
-    experiment: ir.Experiment
-    sources: tuple[str, ...]
-    outputs: list[str] = field(default_factory=list)
-    """The top-level outputs: the first len(outputs) columns."""
-    equations: list[FlatEquation] = field(default_factory=list)
-    """The equations as written (for compiler.analysis)."""
-    lyapunov: LyapunovSection | None = None
-    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
-    linear_systems: list[tuple[int, LinearSystem]] = field(default_factory=list)
-    """(position, system): solved numerically after the first `position` assignments;
-    the derivatives it determines have no assignment."""
-    discrete: DiscreteSchedule | None = None
-    """The sampled blocks; their states are known symbols here, like parameters."""
-
-
-def derivative_symbol(state: str) -> sympy.Symbol:
-    """The symbol standing for der(state) once equations are solved."""
-    return symbol(f"der({state})")
 
 
 @dataclass
@@ -174,9 +138,9 @@ def _system_nodes(systems: list[LinearSystem], to_dummy) -> dict[sympy.Symbol, _
     """One node per unknown of each system; each depends on all of the system's inputs
     and on the other unknowns, so that the system stays one block."""
     nodes = {}
-    for system in systems:
-        system.matrix = {k: e.xreplace(to_dummy) for k, e in system.matrix.items()}
-        system.rhs = [e.xreplace(to_dummy) for e in system.rhs]
+    for given in systems:
+        system = replace(given, matrix={k: e.xreplace(to_dummy) for k, e in given.matrix.items()},
+                         rhs=[e.xreplace(to_dummy) for e in given.rhs])
         unknowns = [derivative_symbol(s) for s in system.states]
         inputs = sympy.Tuple(*system.expressions(), *unknowns)
         for unknown, state in zip(unknowns, system.states):

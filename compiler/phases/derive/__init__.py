@@ -1,67 +1,19 @@
 """derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import sympy
 
-from dynco.compiler.discrete import DiscreteSchedule
-from dynco.compiler.flatten import FlatParameter, FlatState
-from dynco.compiler.structure import OdeSystem
-from dynco.dsl import ir
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.phases.derive.cse import shared_subexpressions
+from dynco.compiler.phases.derive.program import program_blocks
 from dynco.dsl.expr import symbol
-from dynco.dsl.source import DyncoError, SourceLoc
-
-if TYPE_CHECKING:
-    from dynco.compiler.derive_program import Program
-
-
-@dataclass
-class CodeBlock:
-    """Straight-line code: shared temporaries, then one expression per result slot."""
-
-    temporaries: list[tuple[sympy.Symbol, sympy.Expr]]
-    results: list[tuple[int, sympy.Expr]]
-    """(slot, expression): slot indexes the function's output array."""
-
-
-@dataclass
-class DerivedModel:
-    name: str
-    doc: str
-    loc: SourceLoc
-    states: list[FlatState]
-    parameters: list[FlatParameter]
-    n_free: int
-    column_names: list[str]
-    n_outputs: int
-    """The first n_outputs columns are the top-level outputs."""
-    dependent: list[tuple[int, sympy.Expr]]
-    """(parameter index, value) evaluated in order after the free parameters are set."""
-    start: CodeBlock
-    rhs: CodeBlock
-    jacobian: CodeBlock
-    """Slots are column-major indices row + n*col of the structurally nonzero entries."""
-    columns: CodeBlock
-    experiment: ir.Experiment
-    sources: tuple[str, ...]
-    program: "Program | None" = None
-    """Set when linear systems are solved numerically: rhs and columns then read the
-    program's values, and there is no analytic Jacobian (the solver differences)."""
-    discrete: DiscreteSchedule | None = None
-    """Sampled blocks: their states live in p after the parameters (slot len(parameters)+j)."""
-    discrete_start: CodeBlock | None = None
-    """Start values of the discrete states from the parameters (slot j: state j)."""
-    discrete_update: CodeBlock | None = None
-    """Next values of all discrete states from the current t, x, p (slot j: state j)."""
+from dynco.dsl.source import DyncoError
 
 
 def derive(ode: OdeSystem) -> DerivedModel:
     """Substitute the assignments, differentiate, and share common subexpressions."""
     if ode.linear_systems:
-        # derive_program builds on this module's CodeBlock, hence the late import
-        from dynco.compiler.derive_program import program_blocks
         rhs, jacobian, columns, program = program_blocks(ode)
         values = None
     else:
@@ -117,15 +69,6 @@ def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr]
             shared_subexpressions([(k, e) for k, e in jac if e != 0]),
             shared_subexpressions(
                 [(i, e.xreplace(values)) for i, (_, e) in enumerate(ode.columns)]))
-
-
-def shared_subexpressions(results: list[tuple[int, sympy.Expr]]) -> CodeBlock:
-    """Common subexpression elimination over one function's results."""
-    if not results:
-        return CodeBlock([], [])
-    temps, reduced = sympy.cse([e for _, e in results],
-                               symbols=sympy.numbered_symbols("dy_t"), order="none")
-    return CodeBlock(temps, [(slot, e) for (slot, _), e in zip(results, reduced)])
 
 
 def _regular(expr: sympy.Expr) -> sympy.Expr:

@@ -1,101 +1,17 @@
 """flatten: hierarchical ModelIR -> FlatModel with dotted names and connections expanded."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import sympy
 
-from dynco.compiler.linear_system import LinearSystem
+from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
+    FlatParameter, FlatState, FlatVariable
 from dynco.compiler.multibody_flatten import merge_multibody, prefixed_multibody
+from dynco.compiler.phases.blocks import lower_blocks
 from dynco.dsl import ir
-from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.expr import names_in, symbol
 from dynco.dsl.multibody_ir import MultibodyIR
-from dynco.dsl.source import SourceLoc
-
-
-@dataclass
-class FlatParameter:
-    name: str
-    value: sympy.Expr
-    """A number for a free parameter, an expression of other parameters otherwise."""
-    unit: str | None
-    doc: str
-    loc: SourceLoc
-    is_input: bool = False
-    """An unconnected input, held at `value` in simulation (the u of a linearisation)."""
-
-    @property
-    def free(self) -> bool:
-        return not self.value.free_symbols
-
-
-FlatState = ir.State
-"""A flat state is a State under its dotted name."""
-
-
-@dataclass
-class FlatVariable:
-    """An algebraic unknown; `alias` ones (component inputs and outputs) are not written out."""
-
-    name: str
-    expr: sympy.Expr | None
-    unit: str | None
-    doc: str
-    loc: SourceLoc
-    alias: bool = False
-
-
-@dataclass
-class FlatOutput:
-    name: str
-    expr: sympy.Expr
-    unit: str | None
-    loc: SourceLoc
-
-
-@dataclass
-class FlatEquation:
-    lhs: sympy.Expr
-    rhs: sympy.Expr
-    text: str
-    loc: SourceLoc
-
-
-@dataclass
-class FlatClock:
-    """A discrete block under its dotted name; states and updates are flattened too."""
-
-    name: str
-    period: float
-    states: dict[str, FlatState]
-    updates: dict[str, FlatEquation]
-    """dotted state name -> FlatEquation(symbol(state), next value, text, loc)"""
-    loc: SourceLoc
-    period_loc: SourceLoc
-
-
-@dataclass
-class FlatModel:
-    name: str
-    doc: str
-    loc: SourceLoc
-    parameters: dict[str, FlatParameter] = field(default_factory=dict)
-    states: dict[str, FlatState] = field(default_factory=dict)
-    variables: dict[str, FlatVariable] = field(default_factory=dict)
-    outputs: dict[str, FlatOutput] = field(default_factory=dict)
-    equations: list[FlatEquation] = field(default_factory=list)
-    experiment: ir.Experiment = field(default_factory=ir.Experiment)
-    sources: tuple[str, ...] = ()
-    multibody: MultibodyIR | None = None
-    """Every component's multibody section, merged under prefixed names (compiler.mechanics)."""
-    linear_systems: list[LinearSystem] = field(default_factory=list)
-    """Derivatives determined by numerically solved linear systems (from compiler.mechanics)."""
-    lyapunov: LyapunovSection | None = None
-    """The top-level model's certificate; top-level names need no prefix."""
-    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
-    discrete: list[FlatClock] = field(default_factory=list)
-    """Every discrete block of every component (compiler.discrete schedules them)."""
 
 
 def flatten(model: ir.ModelIR) -> FlatModel:
@@ -158,8 +74,6 @@ class _Flattener:
                  for n, eq in clock.updates.items()},
                 clock.loc, clock.period_loc))
         if model.blocks:
-            # linear_blocks builds flat elements from this module: imported here, not above
-            from dynco.compiler.linear_blocks import lower_blocks
             lower_blocks(self.flat, model.blocks, prefix, rename)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
