@@ -50,7 +50,7 @@ def _entry(model_path: str | Path, target: str) -> Path:
 def _toolchain() -> str:
     """A digest of dynco's own code and templates: a new dynco invalidates old entries."""
     h = hashlib.sha256()
-    for directory in (PACKAGE_ROOT / "compiler", PACKAGE_ROOT / "dsl"):
+    for directory in (PACKAGE_ROOT / name for name in ("compiler", "dsl", "features")):
         for path in sorted(directory.rglob("*")):
             if path.suffix in (".py", ".j2") and "__pycache__" not in path.parts:
                 h.update(path.name.encode() + path.read_bytes())

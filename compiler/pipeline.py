@@ -12,7 +12,7 @@ from typing import Callable, Literal
 from dynco.compiler.ir.code import DerivedModel
 from dynco.compiler.ir.flat import FlatModel
 from dynco.compiler.ir.system import OdeSystem
-from dynco.compiler.mechanics import equations_of_motion
+from dynco.features.multibody.phase import equations_of_motion
 from dynco.compiler.phases.derive import derive
 from dynco.compiler.phases.flatten import flatten
 from dynco.compiler.phases.structure import analyse_structure

@@ -14,8 +14,8 @@ import sympy
 
 from dynco.dsl import ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
-from dynco.dsl.multibody_builder import Multibody
-from dynco.dsl.multibody_ir import MultibodyIR
+from dynco.features.multibody.builder import Multibody
+from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate import validate
 from dynco.dsl.yaml_front import load_model_file

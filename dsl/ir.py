@@ -8,7 +8,7 @@ import sympy
 from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.embedded_section import EmbeddedSection
 from dynco.dsl.linear_blocks import LinearBlock
-from dynco.dsl.multibody_ir import MultibodyIR
+from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
 

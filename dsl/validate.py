@@ -8,7 +8,7 @@ from dynco.dsl import ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
 from dynco.dsl.analysis_section import validate_analysis_sections
 from dynco.dsl.linear_blocks import validate_blocks
-from dynco.dsl.multibody_validate import validate_multibody
+from dynco.features.multibody.validate import validate_multibody
 from dynco.dsl.names import IDENTIFIER, check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 

@@ -14,7 +14,7 @@ from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, 
 from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_points
 from dynco.dsl.embedded_section import read_embedded_section
 from dynco.dsl.linear_blocks import read_blocks
-from dynco.dsl.multibody_yaml import read_multibody_section
+from dynco.features.multibody.reader import read_multibody_section
 from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",

@@ -8,7 +8,7 @@ import sympy
 from dynco.compiler.ir.linear_system import LinearSystem
 from dynco.dsl import ir
 from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
-from dynco.dsl.multibody_ir import MultibodyIR
+from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 
 
@@ -86,9 +86,9 @@ class FlatModel:
     experiment: ir.Experiment = field(default_factory=ir.Experiment)
     sources: tuple[str, ...] = ()
     multibody: MultibodyIR | None = None
-    """Every component's multibody section, merged under prefixed names (compiler.mechanics)."""
+    """Every component's multibody section, merged under prefixed names (features/multibody/phase.py)."""
     linear_systems: list[LinearSystem] = field(default_factory=list)
-    """Derivatives determined by numerically solved linear systems (from compiler.mechanics)."""
+    """Derivatives determined by numerically solved linear systems (from features/multibody/phase.py)."""
     lyapunov: LyapunovSection | None = None
     """The top-level model's certificate; top-level names need no prefix."""
     operating_points: dict[str, OperatingPoint] = field(default_factory=dict)

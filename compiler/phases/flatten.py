@@ -7,11 +7,11 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
-from dynco.compiler.multibody_flatten import merge_multibody, prefixed_multibody
+from dynco.features.multibody.flatten import merge_multibody, prefixed_multibody
 from dynco.compiler.phases.blocks import lower_blocks
 from dynco.dsl import ir
 from dynco.dsl.expr import names_in, symbol
-from dynco.dsl.multibody_ir import MultibodyIR
+from dynco.features.multibody.ir import MultibodyIR
 
 
 def flatten(model: ir.ModelIR) -> FlatModel:

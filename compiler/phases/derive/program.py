@@ -2,7 +2,7 @@
 
 Assignments are not substituted into each other: each becomes a value slot v[i],
 computed in evaluation order, with the numerical solves (M z' = Q, K y' = z) in
-between. Expressions stay the size they were written (or built by compiler.mechanics),
+between. Expressions stay the size they were written (or built by the multibody phase),
 so nothing is expanded; common subexpressions are shared within each step.
 """
 from __future__ import annotations

@@ -16,19 +16,19 @@ from typing import Callable, Sequence
 
 import sympy
 
-from dynco.dsl import multibody_ir as mb
+from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 
 Value = float | int | str | sympy.Expr
 ToExpr = Callable[[Value, SourceLoc], sympy.Expr]
-_DSL_DIR = str(Path(__file__).resolve().parent)
+_HERE = str(Path(__file__).resolve().parent)
 
 
 def _user_line() -> SourceLoc:
-    """The first caller outside dynco.dsl."""
+    """The first caller outside this package."""
     frame = sys._getframe(1)
-    while frame is not None and str(Path(frame.f_code.co_filename).resolve().parent) == _DSL_DIR:
+    while frame is not None and str(Path(frame.f_code.co_filename).resolve().parent) == _HERE:
         frame = frame.f_back
     return SourceLoc(frame.f_code.co_filename, frame.f_lineno, 1) if frame else SourceLoc("<python>")
 

@@ -6,7 +6,7 @@ from typing import Callable
 
 import sympy
 
-from dynco.dsl import multibody_ir as mb
+from dynco.features.multibody import ir as mb
 
 Rename = Callable[[sympy.Expr], sympy.Expr]
 

@@ -7,7 +7,7 @@ import networkx as nx
 import sympy
 
 from dynco.dsl import ir
-from dynco.dsl import multibody_ir as mb
+from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import TIME, derivatives_in, names_in
 from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc

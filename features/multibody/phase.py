@@ -1,4 +1,4 @@
-"""mechanics: the multibody section of a FlatModel -> equations, by Jourdain's principle.
+"""The multibody phase: a FlatModel's multibody section -> equations, by Jourdain's principle.
 
 For every frame, in tree order and in the frame's own components (Rill 1997, eqs 11-19):
 angular velocity omega, origin velocity v, their partial derivatives with respect to the
@@ -22,7 +22,7 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatEquation, FlatModel, FlatVariable
 from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
-from dynco.dsl import multibody_ir as mb
+from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 import sympy
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dynco.dsl import multibody_ir as mb
+from dynco.features.multibody import ir as mb
 from dynco.dsl.source import DyncoError
 
 if TYPE_CHECKING:
