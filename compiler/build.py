@@ -138,19 +138,6 @@ def _run_compiler(command: list[str], stem: str) -> None:
                          "please report it with the model file")
 
 
-def export(executable: Path, out_dir: Path) -> Path:
-    """Copy a build (sources and executable) into `out_dir`, replacing it as a whole."""
-    out_dir = out_dir.resolve()
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
-    for item in executable.parent.iterdir():
-        shutil.copy2(item, staging / item.name)
-    if out_dir.exists():
-        shutil.rmtree(out_dir)
-    os.replace(staging, out_dir)
-    return out_dir / executable.name
-
-
 def _digest(parts: dict[str, str]) -> str:
     h = hashlib.sha256()
     for name in sorted(parts):

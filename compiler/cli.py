@@ -116,11 +116,13 @@ def _build(args) -> int:
     if args.target == "embedded":
         return build_embedded_command(args, _progress)
     from dynco.compiler.api import build_model
-    from dynco.compiler.build import export
+    from dynco.compiler.output_dir import check_writable, publish
+    if args.output_dir:
+        check_writable(args.output_dir)
     executable = build_model(args.model, _progress)
     out_dir = args.output_dir or Path("build") / executable.name
-    exported = export(executable, out_dir)
-    print(exported)
+    publish(out_dir, {item.name: item for item in executable.parent.iterdir()})
+    print(out_dir / executable.name)
     return 0
 
 

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,6 +11,7 @@ from typing import Callable
 from dynco.compiler.build import build_embedded_host, runtime_dir
 from dynco.compiler.embedded import EmbeddedCode, EmbeddedOptions, check_options, \
     generate_embedded
+from dynco.compiler.output_dir import Content, check_writable, publish
 from dynco.compiler.stability import StabilityReport, check_step_stability
 from dynco.dsl.source import DyncoError
 
@@ -63,6 +63,7 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     from dynco.compiler.derive import derive
     from dynco.compiler.pipeline import to_ode
     say = progress or (lambda _msg: None)
+    check_writable(Path(out_dir))
     model_ir = _load(model)
     options = resolve_options(model_ir, **given)
     flat, ode = to_ode(model_ir)
@@ -71,20 +72,16 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     implicit = _implicit_indices(derived, options)
     stability = check_step_stability(derived, options.method, options.dt, implicit)
     _report_stability(stability, options, say)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for name, text in code.files.items():
-        (out_dir / name).write_text(text)
-    for name in code.runtime:
-        shutil.copyfile(runtime_dir() / name, out_dir / name)
     say(f"compiling the host harness of {code.stem}")
     cached = build_embedded_host(code.stem, code.files, code.runtime)
-    host = out_dir / cached.name
-    shutil.copy2(cached, host)
-    timing = _measure(host) if measure else {}
+    timing = _measure(cached) if measure else {}
     cost = cost_report(code, options, timing)
-    (out_dir / f"{code.stem}_cost.json").write_text(json.dumps(cost, indent=2) + "\n")
-    (out_dir / f"{code.stem}_cost.txt").write_text(cost_text(cost))
+    files: dict[str, Content] = {name: text.encode() for name, text in code.files.items()}
+    files |= {name: runtime_dir() / name for name in code.runtime}
+    files |= {cached.name: cached, f"{code.stem}_cost.json": json.dumps(cost, indent=2).encode()
+              + b"\n", f"{code.stem}_cost.txt": cost_text(cost).encode()}
+    out_dir = publish(Path(out_dir), files)
+    host = out_dir / cached.name
     return EmbeddedBuild(out_dir, code, options, stability, host, cost)
 
 
