@@ -73,7 +73,7 @@ def build_model(model, progress: Progress | None = None) -> Path:
     say(f"compiling {code.stem} ({_time.perf_counter() - started:.2f} s to derive)")
     executable = build_executable(code.stem, code.files, code.runtime)
     if model_ir.sources and isinstance(model, (str, os.PathLike)):
-        cache.record(model, TARGET, model_ir.sources, executable)
+        cache.record(model, TARGET, model_ir.sources, model_ir.resolutions, executable)
     return executable
 
 

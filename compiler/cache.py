@@ -1,4 +1,5 @@
-"""The model cache: a model file whose sources are unchanged maps to its executable.
+"""The model cache: a model file whose sources are unchanged, and whose component names
+still resolve to the same files, maps to its executable.
 
 Consulted before anything is parsed, so a re-run of an unchanged model imports
 neither sympy nor the compiler stages.
@@ -11,6 +12,7 @@ import os
 from pathlib import Path
 
 from dynco.compiler.build import PACKAGE_ROOT, cache_root, file_digest, runtime_dir
+from dynco.dsl.resolve import Resolution
 
 
 def lookup(model_path: str | Path, target: str) -> Path | None:
@@ -28,15 +30,23 @@ def lookup(model_path: str | Path, target: str) -> Path | None:
                 return None
         except OSError:
             return None
+    try:
+        resolutions = [Resolution(*r) for r in record["resolutions"]]
+    except (KeyError, TypeError):
+        return None
+    if not all(r.still_holds() for r in resolutions):
+        return None
     executable = Path(record.get("executable", ""))
     return executable if executable.is_file() else None
 
 
-def record(model_path: str | Path, target: str, sources: tuple[str, ...], executable: Path) -> None:
+def record(model_path: str | Path, target: str, sources: tuple[str, ...],
+           resolutions: tuple[Resolution, ...], executable: Path) -> None:
     entry = _entry(model_path, target)
     entry.parent.mkdir(parents=True, exist_ok=True)
     data = {"toolchain": _toolchain(), "executable": str(executable),
-            "sources": {str(Path(s).resolve()): file_digest(s) for s in sources}}
+            "sources": {str(Path(s).resolve()): file_digest(s) for s in sources},
+            "resolutions": [list(r) for r in resolutions]}
     tmp = entry.with_suffix(f".{os.getpid()}.tmp")
     tmp.write_text(json.dumps(data))
     os.replace(tmp, entry)

@@ -104,6 +104,7 @@ class Model:
             name, sub, {k: ir.Override(_expr(v, loc), loc) for k, v in (parameters or {}).items()},
             {k: ir.Override(_expr(v, loc), loc) for k, v in (start or {}).items()}, loc)
         self._ir.sources = tuple(dict.fromkeys(self._ir.sources + sub.sources))
+        self._ir.resolutions = tuple(dict.fromkeys(self._ir.resolutions + sub.resolutions))
         return ComponentRef(name)
 
     def connect(self, source: sympy.Symbol | str, target: sympy.Symbol | str) -> None:

@@ -9,6 +9,7 @@ from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
 from dynco.dsl.embedded_section import EmbeddedSection
 from dynco.dsl.linear_blocks import LinearBlock
 from dynco.dsl.multibody_ir import MultibodyIR
+from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
 
 
@@ -136,6 +137,8 @@ class ModelIR:
     experiment: Experiment = field(default_factory=Experiment)
     sources: tuple[str, ...] = ()
     """Every file the model was read from, itself first (for build caching)."""
+    resolutions: tuple[Resolution, ...] = ()
+    """How every component name in those files resolved (for build caching)."""
     multibody: MultibodyIR | None = None
     embedded: EmbeddedSection | None = None
     """Defaults of the embedded target (dsl/embedded_section.py)."""

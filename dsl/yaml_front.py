@@ -15,6 +15,7 @@ from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_poi
 from dynco.dsl.embedded_section import read_embedded_section
 from dynco.dsl.linear_blocks import read_blocks
 from dynco.dsl.multibody_yaml import read_multibody_section
+from dynco.dsl.resolve import Resolution, resolve_component
 from dynco.dsl.source import DyncoError, SourceLoc
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
@@ -31,7 +32,6 @@ DISCRETE_KEYS = ("period", "rate", "states", "update", "doc")
 DISCRETE_STATE_KEYS = ("start", "unit", "doc")
 EXPERIMENT_KEYS = ("stop_time", "rtol", "atol", "output_interval", "solver", "max_step")
 SOLVERS = ("bdf", "adams")
-LIBRARY = Path(__file__).resolve().parent.parent / "models"
 
 
 def load_model_file(path: str | Path) -> ir.ModelIR:
@@ -88,6 +88,7 @@ class _Model:
         self.path = path
         self.file = str(path)
         self.stack = stack
+        self.resolutions: tuple[Resolution, ...] = ()
 
     # -- node helpers -------------------------------------------------------
     def loc(self, node: Node) -> SourceLoc:
@@ -181,7 +182,9 @@ class _Model:
         files = [str(p) for p in self.stack[-1:]]
         for component in model.components.values():
             files.extend(f for f in component.model.sources if f not in files)
+            model.resolutions += component.model.resolutions
         model.sources = tuple(files)
+        model.resolutions = tuple(dict.fromkeys(self.resolutions + model.resolutions))
         return model
 
     def read_doc(self, model: ir.ModelIR, node: Node) -> None:
@@ -257,7 +260,7 @@ class _Model:
 
     def include(self, node: Node) -> ir.ModelIR:
         target = self.text(node, "a component's model file")
-        path = _resolve_component(self.path, target)
+        path = resolve_component(self.path, target)
         if path is None:
             raise DyncoError(f"component model file {target!r} not found", self.loc(node),
                              f"paths are relative to {self.path.parent}/ or to the model library")
@@ -265,6 +268,7 @@ class _Model:
             chain = " -> ".join(p.name for p in self.stack + (path.resolve(),))
             raise DyncoError(f"model file includes itself: {chain}", self.loc(node),
                              "a component may not contain the model that contains it")
+        self.resolutions += (Resolution(str(self.path.resolve()), target, str(path.resolve())),)
         return self.reader.read(path, self.stack)
 
     def read_connect(self, model: ir.ModelIR, node: Node) -> None:
@@ -354,14 +358,6 @@ class _Model:
             if number <= 0:
                 raise DyncoError(f"{key} must be positive, got {number:g}", self.loc(value))
             setattr(exp, key, number)
-
-
-def _resolve_component(including: Path, target: str) -> Path | None:
-    for base in (including.parent, LIBRARY):
-        for candidate in (base / target, base / f"{target}.yaml"):
-            if candidate.is_file():
-                return candidate
-    return None
 
 
 def _suggest(key: str, allowed: tuple[str, ...]) -> str:

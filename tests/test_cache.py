@@ -1,0 +1,57 @@
+"""The build cache never runs an out-of-date model."""
+from __future__ import annotations
+
+import math
+
+from dynco.compiler.api import simulate
+
+LOOP = """
+model: Loop
+parameters:
+  w: {value: 1, unit: 1/s}
+components:
+  ctrl: {model: hydraulic/p_controller}
+inputs:
+  r: {value: 0, unit: m}
+states:
+  y: {start: 1, unit: m}
+connect:
+  - y -> ctrl.y
+  - r -> ctrl.yd
+equations:
+  - der(y) = w*ctrl.u
+experiment: {stop_time: 1, rtol: 1e-10, atol: 1e-12}
+"""
+
+LOCAL_CONTROLLER = """
+model: PController
+parameters:
+  P: {value: 0.5, unit: 1}
+inputs:
+  y:  {unit: m}
+  yd: {unit: m}
+outputs:
+  u: {expr: P*(yd - y), unit: m}
+"""
+
+
+def _final(path) -> float:
+    return float(simulate(path).y[-1])
+
+
+def test_a_local_file_that_now_shadows_the_library_model_is_used(write_model, tmp_path):
+    path = write_model(LOOP)
+    assert math.isclose(_final(path), math.exp(-4e-3), rel_tol=1e-8)  # the library's P
+    (tmp_path / "hydraulic").mkdir()
+    (tmp_path / "hydraulic" / "p_controller.yaml").write_text(LOCAL_CONTROLLER)
+    assert math.isclose(_final(path), math.exp(-0.5), rel_tol=1e-8)
+    (tmp_path / "hydraulic" / "p_controller.yaml").unlink()
+    assert math.isclose(_final(path), math.exp(-4e-3), rel_tol=1e-8)
+
+
+def test_an_edited_component_file_is_rebuilt(write_model, tmp_path):
+    (tmp_path / "ctrl.yaml").write_text(LOCAL_CONTROLLER)
+    path = write_model(LOOP.replace("hydraulic/p_controller", "ctrl"))
+    assert math.isclose(_final(path), math.exp(-0.5), rel_tol=1e-8)
+    (tmp_path / "ctrl.yaml").write_text(LOCAL_CONTROLLER.replace("0.5", "0.25"))
+    assert math.isclose(_final(path), math.exp(-0.25), rel_tol=1e-8)
