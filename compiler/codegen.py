@@ -11,6 +11,7 @@ from sympy.printing.c import C99CodePrinter
 from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler.derive_program import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.names import c_stem
 
 RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c", "dy_linalg.c")
 
@@ -25,11 +26,6 @@ class GeneratedCode:
     runtime: tuple[str, ...] = RUNTIME_SOURCES
 
 
-def c_stem(model_name: str) -> str:
-    """The lower-case file stem of a model: HydraulicActuator -> hydraulic_actuator."""
-    return re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", model_name).lower()
-
-
 class _Printer(C99CodePrinter):
     """C99 with model symbols mapped to array slots and exact constants."""
 
@@ -38,7 +34,16 @@ class _Printer(C99CodePrinter):
         self._names = names
 
     def _print_Symbol(self, expr):
-        return self._names.get(expr, expr.name)
+        if expr in self._names:
+            return self._names[expr]
+        if not expr.name.startswith("dy_"):  # only dynco's own temporaries are printed as named
+            raise ValueError(f"no storage for {expr.name!r} in the generated C")
+        return expr.name
+
+    def _print_Integer(self, expr):
+        value = int(expr)
+        # beyond a C int the literal would overflow or change type; the double is what we mean
+        return str(value) if abs(value) <= 2**31 - 1 else self._number(float(value))
 
     def _number(self, value: float) -> str:
         return repr(value)

@@ -14,13 +14,13 @@ from dataclasses import dataclass, field
 import sympy
 from sympy.codegen.ast import float32, real
 
-from dynco.compiler.codegen import _environment, _Printer, c_stem
+from dynco.compiler.codegen import _environment, _Printer
 from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler import embedded_program
 from dynco.compiler.opcount import count_operations, scaled
 from dynco.dsl.embedded_section import METHODS, REALS
 from dynco.dsl.expr import TIME, symbol
-from dynco.dsl.names import c_identifier
+from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
 RUNTIME_HEADERS = ("dy_embedded.h",)

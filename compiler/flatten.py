@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+import networkx as nx
 import sympy
 
 from dynco.compiler.linear_system import LinearSystem
@@ -104,9 +105,25 @@ def flatten(model: ir.ModelIR) -> FlatModel:
                      sources=model.sources, lyapunov=model.lyapunov,
                      operating_points=model.operating_points)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
-    for name, out in model.outputs.items():
-        flat.outputs[name] = FlatOutput(name, out.expr, out.unit, out.loc)
+    for name, expr in _outputs_in_model_names(model).items():
+        out = model.outputs[name]
+        flat.outputs[name] = FlatOutput(name, expr, out.unit, out.loc)
     return flat
+
+
+def _outputs_in_model_names(model: ir.ModelIR) -> dict[str, sympy.Expr]:
+    """Top-level output expressions with the other outputs they use substituted: outputs
+    are CSV columns, not unknowns (validation refused circles)."""
+    graph = nx.DiGraph()
+    for name, out in model.outputs.items():
+        graph.add_node(name)
+        graph.add_edges_from((used, name) for used in names_in(out.expr) if used in model.outputs)
+    exprs: dict[str, sympy.Expr] = {}
+    for name in nx.topological_sort(graph):
+        expr = model.outputs[name].expr
+        exprs[name] = expr.xreplace({symbol(u): exprs[u] for u in names_in(expr)
+                                     if u in model.outputs})
+    return {name: exprs[name] for name in model.outputs}
 
 
 def _renamer(prefix: str):

@@ -9,7 +9,7 @@ from dynco.dsl.expr import TIME, derivatives_in, names_in
 from dynco.dsl.analysis_section import validate_analysis_sections
 from dynco.dsl.linear_blocks import validate_blocks
 from dynco.dsl.multibody_validate import validate_multibody
-from dynco.dsl.names import IDENTIFIER, check_identifier
+from dynco.dsl.names import check_identifier, check_model_name
 from dynco.dsl.source import DyncoError, SourceLoc
 
 _KINDS = (("parameter", "parameters"), ("input", "inputs"), ("state", "states"),
@@ -48,9 +48,7 @@ class _Validator:
         self._checked.add(id(model))
         for component in model.components.values():
             self.model(component.model)
-        if not IDENTIFIER.match(model.name):
-            raise DyncoError(f"model name {model.name!r} is not a valid identifier", model.loc,
-                             "use letters, digits and underscores, starting with a letter")
+        check_model_name(model.name, model.loc)
         self.declarations(model)
         self.parameter_values(model)
         self.signals(model)
@@ -128,6 +126,7 @@ class _Validator:
                 self.expression(model, var.expr, var.loc, f"variable {name}", allow_der=False)
         for name, out in model.outputs.items():
             self.expression(model, out.expr, out.loc, f"output {name}", allow_der=False)
+        _refuse_circular_outputs(model)
         for eq in model.equations:
             self.expression(model, eq.lhs - eq.rhs, eq.loc, f"equation `{eq.text}`", allow_der=True)
 
@@ -187,6 +186,24 @@ class _Validator:
                     raise DyncoError(f"input {target} is not connected", component.loc,
                                      f"add `- <signal> -> {target}` under connect:, or give "
                                      f"the input a default `value:` in {component.model.name}")
+
+
+def _refuse_circular_outputs(model: ir.ModelIR) -> None:
+    graph = nx.DiGraph()
+    for name, out in model.outputs.items():
+        graph.add_node(name)
+        graph.add_edges_from((name, used) for used in names_in(out.expr) if used in model.outputs)
+    order = list(model.outputs)
+    for found in sorted(nx.simple_cycles(graph)):
+        start = min(range(len(found)), key=lambda i: order.index(found[i]))
+        cycle = found[start:] + found[:start]  # from the first declared, whatever the hashing
+        out = model.outputs[cycle[0]]
+        if len(cycle) == 1:
+            raise DyncoError(f"output {cycle[0]!r} is defined by itself", out.loc,
+                             "an output's expression may use other names of the model, "
+                             "not the output")
+        raise DyncoError(f"outputs defined in a circle: {' -> '.join(cycle + cycle[:1])}",
+                         out.loc, "define one of them from states, variables or inputs")
 
 
 def _require_parameters(expr: sympy.Expr, model: ir.ModelIR, loc: SourceLoc,
