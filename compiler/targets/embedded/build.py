@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,6 +13,7 @@ from dynco.compiler.ir.code import DerivedModel
 from dynco.compiler.pipeline import read, run
 from dynco.compiler.targets.embedded.codegen import EmbeddedCode, EmbeddedOptions, check_options, \
     generate_embedded
+from dynco.compiler.output_dir import Content, check_writable, publish
 from dynco.compiler.targets.embedded.stability import StabilityReport, check_step_stability
 from dynco.dsl.source import DyncoError
 
@@ -62,6 +62,7 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     compile its host harness, and write the cost report. `given`: method, dt, real,
     newton_iterations, implicit, strict (None or absent: from the model or default)."""
     say = progress or (lambda _msg: None)
+    check_writable(Path(out_dir))
     model_ir = read(model)
     options = resolve_options(model_ir, **given)
     products = run(model_ir, target=embedded_target(options))
@@ -69,20 +70,16 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     implicit = _implicit_indices(derived, options)
     stability = check_step_stability(derived, options.method, options.dt, implicit)
     _report_stability(stability, options, say)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for name, text in code.files.items():
-        (out_dir / name).write_text(text)
-    for name in code.runtime:
-        shutil.copyfile(runtime_dir() / name, out_dir / name)
     say(f"compiling the host harness of {code.stem}")
     cached = build_embedded_host(code.stem, code.files, code.runtime)
-    host = out_dir / cached.name
-    shutil.copy2(cached, host)
-    timing = _measure(host) if measure else {}
+    timing = _measure(cached) if measure else {}
     cost = cost_report(code, options, timing)
-    (out_dir / f"{code.stem}_cost.json").write_text(json.dumps(cost, indent=2) + "\n")
-    (out_dir / f"{code.stem}_cost.txt").write_text(cost_text(cost))
+    files: dict[str, Content] = {name: text.encode() for name, text in code.files.items()}
+    files |= {name: runtime_dir() / name for name in code.runtime}
+    files |= {cached.name: cached, f"{code.stem}_cost.json": json.dumps(cost, indent=2).encode()
+              + b"\n", f"{code.stem}_cost.txt": cost_text(cost).encode()}
+    out_dir = publish(Path(out_dir), files)
+    host = out_dir / cached.name
     return EmbeddedBuild(out_dir, code, options, stability, host, cost)
 
 
