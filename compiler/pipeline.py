@@ -17,10 +17,10 @@ from dynco.compiler.phases.derive import derive
 from dynco.compiler.phases.flatten import flatten
 from dynco.compiler.phases.structure import analyse_structure
 from dynco.compiler.phases.units import check_units
-from dynco.dsl.builder import Model
-from dynco.dsl.ir import ModelIR
+from dynco.dsl.python.builder import Model
+from dynco.dsl.ir.model import ModelIR
 from dynco.dsl.validate import validate
-from dynco.dsl.yaml_front import load_model_file
+from dynco.dsl.yaml.model import load_model_file
 
 ModelSource = str | os.PathLike | Model | ModelIR
 """A model file, a Python DSL model, or a model already read."""

@@ -5,11 +5,11 @@ Exports are loaded lazily, so that `dynco.dsl.source` can be imported without sy
 from importlib import import_module
 
 _EXPORTS = {
-    "load_model_file": "dynco.dsl.yaml_front",
+    "load_model_file": "dynco.dsl.yaml.model",
     "validate": "dynco.dsl.validate",
-    "Model": "dynco.dsl.builder",
+    "Model": "dynco.dsl.python.builder",
     "der": "dynco.dsl.expr",
-    "ModelIR": "dynco.dsl.ir",
+    "ModelIR": "dynco.dsl.ir.model",
     "DyncoError": "dynco.dsl.source",
     "SourceLoc": "dynco.dsl.source",
 }

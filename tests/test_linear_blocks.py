@@ -13,7 +13,7 @@ from dynco.compiler.api import read_csv
 from dynco.compiler.targets.embedded.build import build_embedded
 from dynco.compiler.phases.blocks import block_matrices
 from dynco.dsl.source import DyncoError
-from dynco.dsl.yaml_front import load_model_file
+from dynco.dsl import load_model_file
 from tests.test_discrete import sampled_p_loop
 
 STEPS = """

@@ -7,7 +7,7 @@ import pytest
 from sympy.physics import mechanics as me
 
 from dynco.dsl import Model
-from dynco.dsl.yaml_front import load_model_file
+from dynco.dsl import load_model_file
 from tests.multibody_helpers import close, evaluate_mass_system
 
 RNG = np.random.default_rng(20240601)

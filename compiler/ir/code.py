@@ -9,7 +9,7 @@ import sympy
 from dynco.compiler.ir.flat import FlatParameter, FlatState
 from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
 from dynco.compiler.ir.system import DiscreteSchedule
-from dynco.dsl import ir
+from dynco.dsl.ir import model as ir
 from dynco.dsl.source import SourceLoc
 
 

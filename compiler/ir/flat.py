@@ -6,8 +6,8 @@ from dataclasses import dataclass, field
 import sympy
 
 from dynco.compiler.ir.linear_system import LinearSystem
-from dynco.dsl import ir
-from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
+from dynco.dsl.ir import model as ir
+from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
 

@@ -11,8 +11,8 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatEquation, FlatParameter, FlatState
 from dynco.compiler.ir.linear_system import LinearSystem
-from dynco.dsl import ir
-from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
+from dynco.dsl.ir import model as ir
+from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import SourceLoc
 

@@ -10,7 +10,7 @@ from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutpu
     FlatParameter, FlatState, FlatVariable
 from dynco.features.multibody.flatten import merge_multibody, prefixed_multibody
 from dynco.compiler.phases.blocks import lower_blocks
-from dynco.dsl import ir
+from dynco.dsl.ir import model as ir
 from dynco.dsl.expr import names_in, symbol
 from dynco.features.multibody.ir import MultibodyIR
 

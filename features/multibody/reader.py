@@ -1,16 +1,12 @@
 """The `multibody:` section of a model file -> MultibodyIR (see docs/multibody.md)."""
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import sympy
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from dynco.features.multibody import ir as mb
 from dynco.dsl.source import DyncoError
-
-if TYPE_CHECKING:
-    from dynco.dsl.yaml_front import _Model
+from dynco.dsl.yaml.nodes import NodeReader
 
 SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures")
 COORDINATE_KEYS = ("start", "unit", "doc")
@@ -23,7 +19,7 @@ MEASURE_KEYS = ("frame", "point", "in", "unit", "doc") + mb.MEASURE_QUANTITIES
 ZERO: mb.Vector = (sympy.Integer(0),) * 3
 
 
-def read_multibody_section(reader: "_Model", node: Node) -> mb.MultibodyIR:
+def read_multibody_section(reader: NodeReader, node: Node) -> mb.MultibodyIR:
     section = _Section(reader)
     system = mb.MultibodyIR(reader.loc(node))
     for key, _, value in reader.entries(node, "multibody", SECTION_KEYS):
@@ -32,7 +28,7 @@ def read_multibody_section(reader: "_Model", node: Node) -> mb.MultibodyIR:
 
 
 class _Section:
-    def __init__(self, reader: "_Model") -> None:
+    def __init__(self, reader: NodeReader) -> None:
         self.r = reader
 
     # -- values -------------------------------------------------------------

@@ -6,7 +6,7 @@ from typing import Callable, Iterable
 import networkx as nx
 import sympy
 
-from dynco.dsl import ir
+from dynco.dsl.ir import model as ir
 from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import TIME, derivatives_in, names_in
 from dynco.dsl.names import check_identifier

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dynco.dsl.embedded_section import METHODS, REALS
+from dynco.dsl.ir.embedded import METHODS, REALS
 
 
 def add_embedded_arguments(build: argparse.ArgumentParser) -> None:

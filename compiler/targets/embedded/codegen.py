@@ -18,7 +18,7 @@ from dynco.compiler.targets.simulation import _environment, _Printer
 from dynco.compiler.ir.code import CodeBlock, DerivedModel
 from dynco.compiler.targets.embedded import program as embedded_program
 from dynco.compiler.targets.embedded.opcount import count_operations, scaled
-from dynco.dsl.embedded_section import METHODS, REALS
+from dynco.dsl.ir.embedded import METHODS, REALS
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc

@@ -8,24 +8,17 @@ blocks:
          period: 1/3000, discretize: tustin, prewarp: 300}
   G:    {ss: {A: [[0, 1], [-4, -0.4]], B: [0, 1], C: [1, 0], D: 0}, input: u, output: y}
 ```
-Coefficients are constants, read here; compiler.linear_blocks turns each block into
+Coefficients are constants, read here; compiler/phases/blocks.py turns each block into
 states and equations, or into a discrete clock.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Callable
-
 import numpy as np
-import sympy
 from yaml.nodes import Node, SequenceNode
 
-from dynco.dsl.names import check_identifier
+from dynco.dsl.ir.blocks import LinearBlock, StateSpace, TransferFunction
 from dynco.dsl.source import DyncoError, SourceLoc
-
-if TYPE_CHECKING:
-    from dynco.dsl.ir import ModelIR
-    from dynco.dsl.yaml_front import _Model
+from dynco.dsl.yaml.nodes import NodeReader
 
 BLOCK_KEYS = ("tf", "zpk", "ss", "input", "output", "period", "discretize", "prewarp", "doc")
 FORMS = ("tf", "zpk", "ss")
@@ -36,55 +29,13 @@ INPUT_KEYS = ("expr", "unit")
 OUTPUT_KEYS = ("name", "unit")
 DISCRETIZATIONS = ("zoh", "tustin", "none")
 
-ExpressionCheck = Callable[..., None]
-"""The validator's check of an expression: (model, expr, loc, what, allow_der=...)."""
 
-
-@dataclass
-class TransferFunction:
-    """num(s)/den(s), or of z for a discrete block; descending powers."""
-
-    num: list[float]
-    den: list[float]
-
-
-@dataclass
-class StateSpace:
-    """x' = A x + B u, y = C x + D u (x(k+1) = ... for a discrete block); SISO."""
-
-    a: list[list[float]]
-    b: list[float]
-    c: list[float]
-    d: float
-
-
-@dataclass
-class LinearBlock:
-    name: str
-    system: TransferFunction | StateSpace
-    input: sympy.Expr
-    input_unit: str | None
-    input_loc: SourceLoc
-    output: str
-    output_unit: str | None
-    output_loc: SourceLoc
-    loc: SourceLoc
-    period: float | None = None
-    """None for a continuous block; the sample period in s otherwise."""
-    period_loc: SourceLoc | None = None
-    discretize: str | None = None
-    """With a period: `zoh` or `tustin` (the system is in s), or `none` (it is in z)."""
-    prewarp: float | None = None
-    """Tustin only: the frequency in rad/s at which the discrete response matches."""
-    doc: str = ""
-
-
-def read_blocks(reader: "_Model", node: Node) -> dict[str, LinearBlock]:
+def read_blocks(reader: NodeReader, node: Node) -> dict[str, LinearBlock]:
     return {name: _block(reader, name, reader.loc(key_node), value)
             for name, key_node, value in reader.entries(node, "blocks")}
 
 
-def _block(reader: "_Model", name: str, loc: SourceLoc, node: Node) -> LinearBlock:
+def _block(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> LinearBlock:
     what = f"block {name}"
     fields = {key: value for key, _, value in reader.entries(node, what, BLOCK_KEYS)}
     for key in ("input", "output"):
@@ -108,7 +59,7 @@ def _block(reader: "_Model", name: str, loc: SourceLoc, node: Node) -> LinearBlo
     return block
 
 
-def _system(reader: "_Model", fields: dict[str, Node], what: str, loc: SourceLoc
+def _system(reader: NodeReader, fields: dict[str, Node], what: str, loc: SourceLoc
             ) -> TransferFunction | StateSpace:
     given = [form for form in FORMS if form in fields]
     if len(given) != 1:
@@ -129,7 +80,7 @@ def _required(parts: dict[str, Node], keys: tuple[str, ...], what: str, loc: Sou
         raise DyncoError(f"{what} has no `{missing[0]}`", loc, f"give {', '.join(keys)}")
 
 
-def _transfer_function(reader: "_Model", parts: dict[str, Node], what: str, loc: SourceLoc
+def _transfer_function(reader: NodeReader, parts: dict[str, Node], what: str, loc: SourceLoc
                        ) -> TransferFunction:
     _required(parts, TF_KEYS, what, loc)
     num = _numbers(reader, parts["num"], f"num of {what}")
@@ -146,7 +97,7 @@ def _transfer_function(reader: "_Model", parts: dict[str, Node], what: str, loc:
     return _proper(TransferFunction(num, den), what, reader.loc(parts["num"]))
 
 
-def _zero_pole_gain(reader: "_Model", parts: dict[str, Node], what: str, loc: SourceLoc
+def _zero_pole_gain(reader: NodeReader, parts: dict[str, Node], what: str, loc: SourceLoc
                     ) -> TransferFunction:
     _required(parts, ZPK_KEYS, what, loc)
     zeros = _roots(reader, parts["zeros"], f"zeros of {what}")
@@ -169,7 +120,7 @@ def _proper(tf: TransferFunction, what: str, loc: SourceLoc) -> TransferFunction
     return tf
 
 
-def _state_space(reader: "_Model", parts: dict[str, Node], what: str, loc: SourceLoc
+def _state_space(reader: NodeReader, parts: dict[str, Node], what: str, loc: SourceLoc
                  ) -> StateSpace:
     _required(parts, SS_KEYS, what, loc)
     a = _matrix(reader, parts["A"], f"A of {what}")
@@ -182,13 +133,13 @@ def _state_space(reader: "_Model", parts: dict[str, Node], what: str, loc: Sourc
     return StateSpace(a, b, c, d)
 
 
-def _numbers(reader: "_Model", node: Node, what: str) -> list[float]:
+def _numbers(reader: NodeReader, node: Node, what: str) -> list[float]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of numbers", reader.loc(node))
     return [reader.number(item, f"a coefficient of {what}") for item in node.value]
 
 
-def _roots(reader: "_Model", node: Node, what: str) -> list[complex]:
+def _roots(reader: NodeReader, node: Node, what: str) -> list[complex]:
     """Real roots are numbers; `[re, im]` is the conjugate pair re +- im j."""
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list", reader.loc(node))
@@ -205,13 +156,13 @@ def _roots(reader: "_Model", node: Node, what: str) -> list[complex]:
     return roots
 
 
-def _matrix(reader: "_Model", node: Node, what: str) -> list[list[float]]:
+def _matrix(reader: NodeReader, node: Node, what: str) -> list[list[float]]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of rows", reader.loc(node))
     return [_numbers(reader, row, f"a row of {what}") for row in node.value]
 
 
-def _vector(reader: "_Model", node: Node, what: str, n: int) -> list[float]:
+def _vector(reader: NodeReader, node: Node, what: str, n: int) -> list[float]:
     """A number or a list of n, also written as one row [[...]] or one column [[.], [.]]."""
     items = node.value if isinstance(node, SequenceNode) else [node]
     values = [v for item in items for v in (_numbers(reader, item, what)
@@ -228,7 +179,7 @@ def _strip_leading_zeros(coefficients: list[float]) -> list[float]:
     return coefficients[first:]
 
 
-def _read_timing(reader: "_Model", fields: dict[str, Node], block: LinearBlock) -> None:
+def _read_timing(reader: NodeReader, fields: dict[str, Node], block: LinearBlock) -> None:
     what = f"block {block.name}"
     if "period" not in fields:
         for key in ("discretize", "prewarp"):
@@ -254,7 +205,7 @@ def _read_timing(reader: "_Model", fields: dict[str, Node], block: LinearBlock) 
         _read_prewarp(reader, fields["prewarp"], block)
 
 
-def _read_prewarp(reader: "_Model", node: Node, block: LinearBlock) -> None:
+def _read_prewarp(reader: NodeReader, node: Node, block: LinearBlock) -> None:
     loc = reader.loc(node)
     if block.discretize != "tustin":
         raise DyncoError(f"prewarp of block {block.name} needs `discretize: tustin`", loc)
@@ -263,20 +214,3 @@ def _read_prewarp(reader: "_Model", node: Node, block: LinearBlock) -> None:
         raise DyncoError(f"prewarp of block {block.name} must lie between 0 and the Nyquist "
                          f"frequency pi/period = {np.pi / block.period:g} rad/s, got "
                          f"{block.prewarp:g}", loc, "the pre-warping frequency is in rad/s")
-
-
-def validate_blocks(model: "ModelIR", check_expression: ExpressionCheck) -> None:
-    """Block and output names are new and unique; inputs use names in scope."""
-    seen = replace(model, blocks={}).signal_names()
-    seen.update({clock: c.loc for clock, c in model.discrete.items()})
-    for block in model.blocks.values():
-        for name, loc, kind in ((block.name, block.loc, "block"),
-                                (block.output, block.output_loc, "block output")):
-            check_identifier(name, loc, kind)
-            if name in seen:
-                raise DyncoError(f"duplicate name {name!r}: the {kind} clashes with a "
-                                 f"declaration at line {seen[name].line}", loc,
-                                 "every name of a model must be unique")
-            seen[name] = loc
-        check_expression(model, block.input, block.input_loc, f"the input of block {block.name}",
-                         allow_der=False)

@@ -1,22 +1,21 @@
-"""YAML front end: a model file (and the component files it names) -> ModelIR."""
+"""The YAML front end: a model file (and the component files it names) -> ModelIR."""
 from __future__ import annotations
 
-import difflib
 from pathlib import Path
 
 import sympy
 import yaml
-from yaml.constructor import SafeConstructor
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import MappingNode, Node, SequenceNode
 
-from dynco.dsl import ir
-from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
-from dynco.dsl.analysis_section import read_lyapunov_section, read_operating_points
-from dynco.dsl.embedded_section import read_embedded_section
-from dynco.dsl.linear_blocks import read_blocks
-from dynco.features.multibody.reader import read_multibody_section
+from dynco.dsl.expr import parse_equation, parse_expression, symbol
+from dynco.dsl.ir import model as ir
 from dynco.dsl.resolve import Resolution, resolve_component
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.dsl.yaml.analysis import read_lyapunov_section, read_operating_points
+from dynco.dsl.yaml.blocks import read_blocks
+from dynco.dsl.yaml.embedded import read_embedded_section
+from dynco.dsl.yaml.nodes import NodeReader, node_loc
+from dynco.features.multibody.reader import read_multibody_section
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
@@ -71,101 +70,19 @@ def _compose(path: Path) -> MappingNode:
         raise DyncoError(f"YAML error: {exc}", SourceLoc(str(path))) from None
     if not isinstance(root, MappingNode):
         raise DyncoError("a model file must be a mapping with a `model:` key",
-                         _loc(str(path), root) if root else SourceLoc(str(path), 1, 1))
+                         node_loc(str(path), root) if root else SourceLoc(str(path), 1, 1))
     return root
 
 
-def _loc(file: str, node: Node) -> SourceLoc:
-    quoted = isinstance(node, ScalarNode) and node.style in ("'", '"')
-    return SourceLoc(file, node.start_mark.line + 1, node.start_mark.column + 1 + quoted)
-
-
-class _Model:
+class _Model(NodeReader):
     """Turns the node tree of one file into a ModelIR."""
 
     def __init__(self, reader: _Reader, path: Path, stack: tuple[Path, ...]):
+        super().__init__(str(path))
         self.reader = reader
         self.path = path
-        self.file = str(path)
         self.stack = stack
         self.resolutions: tuple[Resolution, ...] = ()
-
-    # -- node helpers -------------------------------------------------------
-    def loc(self, node: Node) -> SourceLoc:
-        return _loc(self.file, node)
-
-    def entries(self, node: Node, what: str, allowed: tuple[str, ...] | None = None
-                ) -> list[tuple[str, Node, Node]]:
-        """The (key, key node, value node) triples of a mapping, keys unique."""
-        if isinstance(node, ScalarNode) and node.value == "" and node.tag.endswith("null"):
-            return []
-        if not isinstance(node, MappingNode):
-            raise DyncoError(f"{what} must be a mapping (name: ...)", self.loc(node))
-        seen: dict[str, Node] = {}
-        out = []
-        for key_node, value_node in node.value:
-            key = self.scalar(key_node, f"a key in {what}")
-            if not isinstance(key, str):
-                key = str(key)
-            if key in seen:
-                first = self.loc(seen[key])
-                raise DyncoError(f"duplicate name {key!r} in {what}", self.loc(key_node),
-                                 f"it is first defined at line {first.line}")
-            if allowed is not None and key not in allowed:
-                raise DyncoError(f"unknown key {key!r} in {what}", self.loc(key_node),
-                                 _suggest(key, allowed))
-            seen[key] = key_node
-            out.append((key, key_node, value_node))
-        return out
-
-    def scalar(self, node: Node, what: str):
-        if not isinstance(node, ScalarNode):
-            raise DyncoError(f"{what} must be a single value, not a list or mapping",
-                             self.loc(node))
-        return SafeConstructor().construct_object(node)
-
-    def text(self, node: Node, what: str) -> str:
-        value = self.scalar(node, what)
-        if isinstance(value, bool) or value is None:
-            raise DyncoError(f"{what} must be an expression, got {node.value!r}", self.loc(node))
-        return str(value)
-
-    def expression(self, node: Node, what: str):
-        return parse_expression(self.text(node, what), self.loc(node))
-
-    def number(self, node: Node, what: str) -> float:
-        value = self.scalar(node, what)
-        return evaluate_constant(value, self.loc(node))
-
-    def fields(self, node: Node, what: str, allowed: tuple[str, ...], shorthand: str
-               ) -> tuple[dict[str, Node], SourceLoc]:
-        """A declaration's fields; a bare scalar is shorthand for the field `shorthand`."""
-        if isinstance(node, MappingNode):
-            return {key: value for key, _, value in self.entries(node, what, allowed)}, self.loc(node)
-        if isinstance(node, ScalarNode) and node.tag.endswith("null"):
-            return {}, self.loc(node)
-        return {shorthand: node}, self.loc(node)
-
-    def doc(self, fields: dict[str, Node], what: str) -> str:
-        return self.text(fields["doc"], f"doc of {what}") if "doc" in fields else ""
-
-    def unit(self, fields: dict[str, Node], what: str) -> str | None:
-        return self.text(fields["unit"], f"unit of {what}") if "unit" in fields else None
-
-    def nominal(self, fields: dict[str, Node], name: str) -> float:
-        if "nominal" not in fields:
-            return 1.0
-        value = self.number(fields["nominal"], f"nominal of {name}")
-        if value <= 0:
-            raise DyncoError(f"nominal of state {name!r} must be positive, got {value:g}",
-                             self.loc(fields["nominal"]), "give the state's typical magnitude")
-        return value
-
-    def value_expr(self, fields: dict[str, Node], key: str, what: str):
-        """A numeric field that may also be an expression of parameters; None if absent."""
-        if key not in fields:
-            return None
-        return self.expression(fields[key], f"{key} of {what}")
 
     # -- sections -----------------------------------------------------------
     def build(self, root: MappingNode) -> ir.ModelIR:
@@ -358,9 +275,3 @@ class _Model:
             if number <= 0:
                 raise DyncoError(f"{key} must be positive, got {number:g}", self.loc(value))
             setattr(exp, key, number)
-
-
-def _suggest(key: str, allowed: tuple[str, ...]) -> str:
-    close = difflib.get_close_matches(key, allowed, n=1)
-    known = ", ".join(allowed)
-    return f"did you mean {close[0]!r}? allowed keys: {known}" if close else f"allowed keys: {known}"

@@ -5,9 +5,9 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from dynco.dsl.analysis_section import LyapunovSection, OperatingPoint
-from dynco.dsl.embedded_section import EmbeddedSection
-from dynco.dsl.linear_blocks import LinearBlock
+from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
+from dynco.dsl.ir.embedded import EmbeddedSection
+from dynco.dsl.ir.blocks import LinearBlock
 from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
@@ -141,14 +141,14 @@ class ModelIR:
     """How every component name in those files resolved (for build caching)."""
     multibody: MultibodyIR | None = None
     embedded: EmbeddedSection | None = None
-    """Defaults of the embedded target (dsl/embedded_section.py)."""
+    """Defaults of the embedded target (dsl/ir/embedded.py)."""
     lyapunov: LyapunovSection | None = None
-    """A candidate Lyapunov function for `dynco analyze` (dsl/analysis_section.py)."""
+    """A candidate Lyapunov function for `dynco analyze` (dsl/ir/analysis.py)."""
     operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
     discrete: dict[str, DiscreteClock] = field(default_factory=dict)
     """Sampled blocks (docs/model-format.md, `discrete`)."""
     blocks: dict[str, LinearBlock] = field(default_factory=dict)
-    """Linear transfer-function and state-space blocks (dsl/linear_blocks.py)."""
+    """Linear transfer-function and state-space blocks (dsl/ir/blocks.py)."""
 
     def discrete_states(self) -> dict[str, State]:
         """Every discrete state of every clock of this model, by local name."""

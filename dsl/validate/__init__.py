@@ -4,10 +4,10 @@ from __future__ import annotations
 import networkx as nx
 import sympy
 
-from dynco.dsl import ir
+from dynco.dsl.ir import model as ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
-from dynco.dsl.analysis_section import validate_analysis_sections
-from dynco.dsl.linear_blocks import validate_blocks
+from dynco.dsl.validate.analysis import validate_analysis_sections
+from dynco.dsl.validate.blocks import validate_blocks
 from dynco.features.multibody.validate import validate_multibody
 from dynco.dsl.names import check_identifier, check_model_name
 from dynco.dsl.source import DyncoError, SourceLoc

@@ -12,33 +12,16 @@ Command-line options override these. Only the top-level model's section is used.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 from yaml.nodes import Node, SequenceNode
 
-from dynco.dsl.source import DyncoError, SourceLoc
-
-if TYPE_CHECKING:
-    from dynco.dsl.yaml_front import _Model
+from dynco.dsl.ir.embedded import EmbeddedSection
+from dynco.dsl.source import DyncoError
+from dynco.dsl.yaml.nodes import NodeReader
 
 SECTION_KEYS = ("method", "dt", "real", "newton_iterations", "implicit")
-METHODS = ("euler", "rk4", "implicit-euler", "linearly-implicit-euler")
-REALS = ("float", "double")
 
 
-@dataclass
-class EmbeddedSection:
-    loc: SourceLoc
-    method: str | None = None
-    dt: float | None = None
-    real: str | None = None
-    newton_iterations: int | None = None
-    implicit: tuple[str, ...] | None = None
-    implicit_loc: SourceLoc | None = None
-
-
-def read_embedded_section(reader: "_Model", node: Node) -> EmbeddedSection:
+def read_embedded_section(reader: NodeReader, node: Node) -> EmbeddedSection:
     section = EmbeddedSection(reader.loc(node))
     for key, _, value in reader.entries(node, "embedded", SECTION_KEYS):
         if key in ("method", "real"):
@@ -56,7 +39,7 @@ def read_embedded_section(reader: "_Model", node: Node) -> EmbeddedSection:
     return section
 
 
-def _names(reader: "_Model", node: Node) -> tuple[str, ...]:
+def _names(reader: NodeReader, node: Node) -> tuple[str, ...]:
     if not isinstance(node, SequenceNode):
         raise DyncoError("implicit must be a list of state names, e.g. [plant.v, plant.i]",
                          reader.loc(node))

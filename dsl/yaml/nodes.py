@@ -1,0 +1,104 @@
+"""The node reader every section reader shares: located keys, scalars, expressions, numbers."""
+from __future__ import annotations
+
+import difflib
+
+from yaml.constructor import SafeConstructor
+from yaml.nodes import MappingNode, Node, ScalarNode
+
+from dynco.dsl.expr import evaluate_constant, parse_expression
+from dynco.dsl.source import DyncoError, SourceLoc
+
+
+def node_loc(file: str, node: Node) -> SourceLoc:
+    quoted = isinstance(node, ScalarNode) and node.style in ("'", '"')
+    return SourceLoc(file, node.start_mark.line + 1, node.start_mark.column + 1 + quoted)
+
+
+class NodeReader:
+    """Reads the nodes of one file, every value with its location."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+
+    def loc(self, node: Node) -> SourceLoc:
+        return node_loc(self.file, node)
+
+    def entries(self, node: Node, what: str, allowed: tuple[str, ...] | None = None
+                ) -> list[tuple[str, Node, Node]]:
+        """The (key, key node, value node) triples of a mapping, keys unique."""
+        if isinstance(node, ScalarNode) and node.value == "" and node.tag.endswith("null"):
+            return []
+        if not isinstance(node, MappingNode):
+            raise DyncoError(f"{what} must be a mapping (name: ...)", self.loc(node))
+        seen: dict[str, Node] = {}
+        out = []
+        for key_node, value_node in node.value:
+            key = self.scalar(key_node, f"a key in {what}")
+            if not isinstance(key, str):
+                key = str(key)
+            if key in seen:
+                first = self.loc(seen[key])
+                raise DyncoError(f"duplicate name {key!r} in {what}", self.loc(key_node),
+                                 f"it is first defined at line {first.line}")
+            if allowed is not None and key not in allowed:
+                raise DyncoError(f"unknown key {key!r} in {what}", self.loc(key_node),
+                                 _suggest(key, allowed))
+            seen[key] = key_node
+            out.append((key, key_node, value_node))
+        return out
+
+    def scalar(self, node: Node, what: str):
+        if not isinstance(node, ScalarNode):
+            raise DyncoError(f"{what} must be a single value, not a list or mapping",
+                             self.loc(node))
+        return SafeConstructor().construct_object(node)
+
+    def text(self, node: Node, what: str) -> str:
+        value = self.scalar(node, what)
+        if isinstance(value, bool) or value is None:
+            raise DyncoError(f"{what} must be an expression, got {node.value!r}", self.loc(node))
+        return str(value)
+
+    def expression(self, node: Node, what: str):
+        return parse_expression(self.text(node, what), self.loc(node))
+
+    def number(self, node: Node, what: str) -> float:
+        value = self.scalar(node, what)
+        return evaluate_constant(value, self.loc(node))
+
+    def fields(self, node: Node, what: str, allowed: tuple[str, ...], shorthand: str
+               ) -> tuple[dict[str, Node], SourceLoc]:
+        """A declaration's fields; a bare scalar is shorthand for the field `shorthand`."""
+        if isinstance(node, MappingNode):
+            return {key: value for key, _, value in self.entries(node, what, allowed)}, self.loc(node)
+        if isinstance(node, ScalarNode) and node.tag.endswith("null"):
+            return {}, self.loc(node)
+        return {shorthand: node}, self.loc(node)
+
+    def doc(self, fields: dict[str, Node], what: str) -> str:
+        return self.text(fields["doc"], f"doc of {what}") if "doc" in fields else ""
+
+    def unit(self, fields: dict[str, Node], what: str) -> str | None:
+        return self.text(fields["unit"], f"unit of {what}") if "unit" in fields else None
+
+    def nominal(self, fields: dict[str, Node], name: str) -> float:
+        if "nominal" not in fields:
+            return 1.0
+        value = self.number(fields["nominal"], f"nominal of {name}")
+        if value <= 0:
+            raise DyncoError(f"nominal of state {name!r} must be positive, got {value:g}",
+                             self.loc(fields["nominal"]), "give the state's typical magnitude")
+        return value
+
+    def value_expr(self, fields: dict[str, Node], key: str, what: str):
+        """A numeric field that may also be an expression of parameters; None if absent."""
+        if key not in fields:
+            return None
+        return self.expression(fields[key], f"{key} of {what}")
+
+
+def _suggest(key: str, allowed: tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(key, allowed, n=1)
+    known = ", ".join(allowed)
+    return f"did you mean {close[0]!r}? allowed keys: {known}" if close else f"allowed keys: {known}"
