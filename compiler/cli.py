@@ -150,16 +150,16 @@ def _analyze(args) -> int:
     from dynco.compiler.analysis import AnalysisRequest, analyse
     from dynco.compiler.analysis.report import to_json, to_text
     from dynco.compiler.pipeline import run
-    ode = run(args.model, through="structure").system
+    products = run(args.model, through="structure")
     chosen = args.linearise or args.stability_limit or args.auto or args.regressor or args.lyapunov
     request = AnalysisRequest(
         overrides=dict(_param(text) for text in args.param), operating_point=args.at,
         time=args.time, linearise=args.linearise or not chosen,
         stability_parameter=args.stability_limit, auto_lyapunov=args.auto,
         sample_time=args.sample_time,
-        certificate=args.lyapunov or (not chosen and ode.lyapunov is not None),
+        certificate=args.lyapunov or (not chosen and products.model.lyapunov is not None),
         regressor=args.regressor, unknown=args.unknown.split(",") if args.unknown else None)
-    report = analyse(ode, request)
+    report = analyse(products, request)
     print(json.dumps(to_json(report), indent=2) if args.json else to_text(report), end="")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
 

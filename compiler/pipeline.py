@@ -6,36 +6,22 @@ Every front door (the CLI, the Python API, the embedded target, `dynco analyze`)
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from typing import Callable, Literal
 
 from dynco.compiler.ir.code import DerivedModel
-from dynco.compiler.ir.flat import FlatModel
-from dynco.compiler.ir.system import OdeSystem
-from dynco.features.multibody.phase import equations_of_motion
+from dynco.compiler.ir.products import Products
 from dynco.compiler.phases.derive import derive
 from dynco.compiler.phases.flatten import flatten
 from dynco.compiler.phases.structure import analyse_structure
 from dynco.compiler.phases.units import check_units
-from dynco.dsl.python.builder import Model
 from dynco.dsl.ir.model import ModelIR
+from dynco.dsl.python.builder import Model
 from dynco.dsl.validate import validate
 from dynco.dsl.yaml.model import load_model_file
+from dynco.features.multibody.phase import equations_of_motion
 
 ModelSource = str | os.PathLike | Model | ModelIR
 """A model file, a Python DSL model, or a model already read."""
-
-
-@dataclass
-class Products:
-    """What one run produced, in pipeline order; `derived` and `code` only when asked for."""
-
-    model: ModelIR
-    flat: FlatModel
-    system: OdeSystem
-    derived: DerivedModel | None = None
-    code: object | None = None
-    """What the target generated from `derived` (GeneratedCode, EmbeddedCode)."""
 
 
 def read(source: ModelSource) -> ModelIR:

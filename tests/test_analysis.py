@@ -23,8 +23,8 @@ GAIN = 4 * BETA * A * KQ / (V * M)
 
 
 def run(path, **request) -> dict:
-    ode = pipeline.run(path, through="structure").system
-    return to_json(analyse(ode, AnalysisRequest(**request)))
+    products = pipeline.run(path, through="structure")
+    return to_json(analyse(products, AnalysisRequest(**request)))
 
 
 def poles(report: dict) -> np.ndarray:
@@ -66,9 +66,9 @@ def test_pd_limit_of_the_derivative_gain():
 
 
 def test_rotor_pair_linearisation_is_symbolic():
-    ode = pipeline.run(MODELS / "maglev" / "rotor_electromagnet_pair.yaml",
-                       through="structure").system
-    report = analyse(ode, AnalysisRequest())
+    products = pipeline.run(MODELS / "maglev" / "rotor_electromagnet_pair.yaml",
+                            through="structure")
+    report = analyse(products, AnalysisRequest())
     Km, I, Mr, x0 = (symbol(n) for n in ("Km", "I", "Mr", "x0"))
     A_sym, B_sym = report.linearisation.symbolic["A"], report.linearisation.symbolic["B"]
     assert sympy.simplify(A_sym[1, 0] - 4 * Km * I**2 / (Mr * x0**3)) == 0
@@ -141,6 +141,6 @@ def test_no_equilibrium_is_refused_with_a_location(write_model, capsys):
 
 
 def test_unknown_stability_parameter_lists_the_parameters():
-    ode = pipeline.run(EXAMPLES / "hydraulic" / "p_polynomial.yaml", through="structure").system
+    products = pipeline.run(EXAMPLES / "hydraulic" / "p_polynomial.yaml", through="structure")
     with pytest.raises(DyncoError, match="no parameter 'Q'"):
-        analyse(ode, AnalysisRequest(stability_parameter="Q"))
+        analyse(products, AnalysisRequest(stability_parameter="Q"))

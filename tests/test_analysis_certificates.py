@@ -19,9 +19,9 @@ A_PISTON, B_FRICTION, KD = 1.075e-3, 162.73, 5000.0
 
 
 def certificate(path, **overrides):
-    ode = run(path, through="structure").system
+    products = run(path, through="structure")
     request = AnalysisRequest(overrides=overrides, linearise=False, certificate=True)
-    return analyse(ode, request).certificate
+    return analyse(products, request).certificate
 
 
 def names(*text):
@@ -97,8 +97,8 @@ def test_chen_dV_and_the_lyapunov_equation():
 
 
 def test_chen_auto_lyapunov_solves_the_design_equation():
-    ode = run(CHEN, through="structure").system
-    report = analyse(ode, AnalysisRequest(overrides={"gamma": 0}, auto_lyapunov=True))
+    products = run(CHEN, through="structure")
+    report = analyse(products, AnalysisRequest(overrides={"gamma": 0}, auto_lyapunov=True))
     auto, A = report.auto_lyapunov, report.linearisation.A
     np.testing.assert_allclose(A.T @ auto.P + auto.P @ A, -auto.Q, atol=1e-12)
     # with Q = I the closed form would be [[1.5, 0.125], [0.125, 0.3125]] (a = 4, b = 2)

@@ -37,8 +37,8 @@ def names(*text):
 
 @pytest.fixture(scope="module")
 def report():
-    ode = run(TWO_LINK, through="structure").system
-    return analyse(ode, AnalysisRequest(linearise=False, certificate=True))
+    products = run(TWO_LINK, through="structure")
+    return analyse(products, AnalysisRequest(linearise=False, certificate=True))
 
 
 def eq53_block_matrix():
@@ -83,7 +83,7 @@ def test_sampled_because_too_large_and_holds(report, capsys):
 def test_dV_is_minus_x_N_x_of_eq_53(report, gains):
     loop, cert = report.loop, report.certificate
     coordinates = sympy.Matrix([loop.in_free_parameters(c.expr)
-                                for c in loop.ode.lyapunov.coordinates.values()])
+                                for c in loop.model.lyapunov.coordinates.values()])
     form = -(coordinates.T * eq53_block_matrix() * coordinates)[0, 0]
     states, times = random_states(loop, 40)
     overrides = {symbol(k): v for k, v in gains.items()}
@@ -146,7 +146,7 @@ def test_written_out_derivatives_match_sympy(report, value, claimed):
 
 
 def test_arm_is_lagranges_equations_of_two_rods():
-    loop = closed_loop(run(ARM, through="structure").system)
+    loop = closed_loop(run(ARM, through="structure"))
     q1, w1, q2, w2, qm1, qm2 = names("q1", "w1", "q2", "w2", "qm1", "qm2")
     t = sympy.Symbol("t")
     th1, th2 = sympy.Function("th1")(t), sympy.Function("th2")(t)

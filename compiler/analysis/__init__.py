@@ -1,5 +1,5 @@
-"""compiler.analysis: OdeSystem -> AnalysisReport (operating point, A B C D, poles and zeros,
-stability limits, Lyapunov certificates, regressors). See docs/analysis.md."""
+"""compiler.analysis: a pipeline run (Products) -> AnalysisReport (operating point, A B C D,
+poles and zeros, stability limits, Lyapunov certificates, regressors). See docs/analysis.md."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -11,7 +11,7 @@ from dynco.compiler.analysis.linearise import Linearisation, linearise
 from dynco.compiler.analysis.regressor import RegressorRow, regressor
 from dynco.compiler.analysis.stability_limit import StabilityLimit, stability_limit
 from dynco.compiler.analysis.system import ClosedLoop, closed_loop
-from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.ir.products import Products
 from dynco.dsl.source import DyncoError
 
 
@@ -48,9 +48,9 @@ class AnalysisReport:
         return self.certificate is None or self.certificate.valid
 
 
-def analyse(ode: OdeSystem, request: AnalysisRequest) -> AnalysisReport:
-    """Run the requested analyses on `ode`."""
-    loop = closed_loop(ode, request.overrides)
+def analyse(products: Products, request: AnalysisRequest) -> AnalysisReport:
+    """Run the requested analyses on the equation system of a pipeline run."""
+    loop = closed_loop(products, request.overrides)
     report = AnalysisReport(loop)
     if request.linearise or request.stability_parameter or request.auto_lyapunov:
         report.equilibrium = find_equilibrium(loop, request.operating_point, request.time)
@@ -61,12 +61,13 @@ def analyse(ode: OdeSystem, request: AnalysisRequest) -> AnalysisReport:
     if request.auto_lyapunov:
         report.auto_lyapunov = auto_lyapunov(report.linearisation.A, request.sample_time)
     if request.certificate:
-        if ode.lyapunov is None:
-            raise DyncoError("the model has no lyapunov section to check", ode.loc,
+        lyapunov = products.model.lyapunov
+        if lyapunov is None:
+            raise DyncoError("the model has no lyapunov section to check", loop.ode.loc,
                              "add `lyapunov:` with coordinates and V (docs/analysis.md), "
                              "or use --auto for the linearisation")
         values = report.equilibrium.values if report.equilibrium else loop.values
-        report.certificate = check_certificate(loop, ode.lyapunov, values)
+        report.certificate = check_certificate(loop, lyapunov, values)
     if request.regressor:
         report.regressor = regressor(loop, request.unknown)
     return report

@@ -20,8 +20,8 @@ from dynco.compiler.analysis.conditions import (Condition, definiteness_conditio
                                                 diagonal_dominance, sign_assumptions)
 from dynco.compiler.analysis.quadratic_form import fit_quadratic_form, quadratic_form_matrix
 from dynco.compiler.analysis.system import ClosedLoop
-from dynco.dsl.ir.analysis import LyapunovSection
 from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.ir.analysis import LyapunovSection
 from dynco.dsl.source import DyncoError
 
 _SEED = 20240

@@ -61,7 +61,7 @@ def find_equilibrium(loop: ClosedLoop, point_name: str | None = None,
 
 
 def _operating_point(loop: ClosedLoop, name: str):
-    points = loop.ode.operating_points
+    points = loop.model.operating_points
     if name not in points:
         known = ", ".join(points) or "none"
         raise DyncoError(f"the model has no operating point {name!r}", loop.ode.loc,
@@ -136,7 +136,7 @@ def _no_equilibrium(loop: ClosedLoop, x: np.ndarray, value: np.ndarray,
     worst = int(np.nanargmax(np.abs(value))) if len(value) else 0
     state = loop.ode.states[worst]
     where = f"operating point {point_name!r}" if point_name else "the start values"
-    loc = loop.ode.operating_points[point_name].loc if point_name else state.loc
+    loc = loop.model.operating_points[point_name].loc if point_name else state.loc
     raise DyncoError(
         f"no equilibrium found near {where}: after {MAX_ITERATIONS} Newton steps "
         f"der({state.name}) is still {value[worst]:.4g} at {state.name} = {x[worst]:.6g}", loc,

@@ -32,7 +32,7 @@ def regressor(loop: ClosedLoop, unknown: list[str] | None = None) -> list[Regres
     unknowns = {symbol(n) for n in names}
     primes = _derivative_names(loop)
     rows = []
-    for equation in loop.ode.equations:
+    for equation in loop.equations:
         residual = (equation.lhs - equation.rhs).xreplace(loop.parameter_definitions)
         residual = sympy.expand(residual.xreplace(primes))
         if not residual.free_symbols & unknowns:
@@ -44,7 +44,7 @@ def regressor(loop: ClosedLoop, unknown: list[str] | None = None) -> list[Regres
 def _derivative_names(loop: ClosedLoop) -> dict[sympy.Expr, sympy.Expr]:
     """der(s) and velocity states written as derivatives of the coordinate they integrate."""
     velocity = {}
-    for equation in loop.ode.equations:
+    for equation in loop.equations:
         lhs, rhs = equation.lhs, equation.rhs
         if isinstance(lhs, type(der(symbol("x")))) and rhs in loop.states:
             velocity[rhs] = lhs.args[0]

@@ -5,9 +5,12 @@ from dataclasses import dataclass
 
 import sympy
 
+from dynco.compiler.ir.flat import FlatEquation
 from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
+from dynco.compiler.ir.products import Products
 from dynco.compiler.ir.system import OdeSystem, derivative_symbol
 from dynco.dsl.expr import symbol
+from dynco.dsl.ir.model import ModelIR
 from dynco.dsl.source import DyncoError, SourceLoc
 
 
@@ -20,6 +23,10 @@ class ClosedLoop:
     """Explicit right-hand sides and outputs, every dependent parameter substituted."""
 
     ode: OdeSystem
+    model: ModelIR
+    """The model as read: its lyapunov and operating_points sections."""
+    equations: list[FlatEquation]
+    """The flat equations as written (for the regressor)."""
     states: list[sympy.Symbol]
     rhs: list[sympy.Expr]
     outputs: list[tuple[str, sympy.Expr]]
@@ -45,8 +52,9 @@ class ClosedLoop:
         return [self.in_free_parameters(s.start) for s in self.ode.states]
 
 
-def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> ClosedLoop:
-    """Build the ClosedLoop of `ode`; `overrides` set free parameters or inputs by name."""
+def closed_loop(products: Products, overrides: dict[str, float] | None = None) -> ClosedLoop:
+    """The ClosedLoop of a pipeline run; `overrides` set free parameters or inputs by name."""
+    ode = products.system
     definitions: dict[sympy.Symbol, sympy.Expr] = {}
     for par in ode.parameters:
         if not par.free:
@@ -61,13 +69,12 @@ def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> Cl
     for name, value in (overrides or {}).items():
         values[symbol(resolve_parameter(ode, name, free_only=True))] = float(value)
     loop = ClosedLoop(
-        ode=ode, states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
+        ode=ode, model=products.model, equations=products.flat.equations, states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
         parameters=[symbol(p.name) for p in free if not p.is_input],
         inputs=[symbol(p.name) for p in free if p.is_input], values=values,
         parameter_definitions=definitions, signals=signals)
     loop.rhs = [loop.in_free_parameters(signals[d]) for d in ode.derivatives]
-    columns = dict(ode.columns)
-    loop.outputs = [(name, loop.in_free_parameters(columns[name])) for name in ode.outputs]
+    loop.outputs = [(name, loop.in_free_parameters(expr)) for name, expr in ode.outputs]
     return loop
 
 

@@ -7,9 +7,8 @@ import sympy
 
 from dynco.compiler.ir.linear_system import LinearSystem
 from dynco.dsl.ir import model as ir
-from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
-from dynco.features.multibody.ir import MultibodyIR
 from dynco.dsl.source import SourceLoc
+from dynco.features.multibody.ir import MultibodyIR
 
 
 @dataclass
@@ -89,9 +88,6 @@ class FlatModel:
     """Every component's multibody section, merged under prefixed names (features/multibody/phase.py)."""
     linear_systems: list[LinearSystem] = field(default_factory=list)
     """Derivatives determined by numerically solved linear systems (from features/multibody/phase.py)."""
-    lyapunov: LyapunovSection | None = None
-    """The top-level model's certificate; top-level names need no prefix."""
-    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
     discrete: list[FlatClock] = field(default_factory=list)
     """Every discrete block of every component (phases.structure.discrete schedules them)."""
 

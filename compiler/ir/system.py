@@ -9,11 +9,10 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from dynco.compiler.ir.flat import FlatEquation, FlatParameter, FlatState
+from dynco.compiler.ir.flat import FlatParameter, FlatState
 from dynco.compiler.ir.linear_system import LinearSystem
-from dynco.dsl.ir import model as ir
-from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.dsl.expr import symbol
+from dynco.dsl.ir import model as ir
 from dynco.dsl.source import SourceLoc
 
 
@@ -42,16 +41,13 @@ class OdeSystem:
     assignments: list[tuple[sympy.Symbol, sympy.Expr]]
     derivatives: list[sympy.Symbol]
     """The symbol that holds der(x) for each state, in state order."""
-    columns: list[tuple[str, sympy.Expr]]
-    """Top-level outputs, states, then written-out variables, as CSV columns."""
+    outputs: list[tuple[str, sympy.Expr]]
+    """The top-level outputs y = h(t, x, p), by name."""
+    variables: list[str]
+    """The algebraic variables, assigned or solved (not the aliases of component inputs
+    and outputs)."""
     experiment: ir.Experiment
     sources: tuple[str, ...]
-    outputs: list[str] = field(default_factory=list)
-    """The top-level outputs: the first len(outputs) columns."""
-    equations: list[FlatEquation] = field(default_factory=list)
-    """The equations as written (for compiler.analysis)."""
-    lyapunov: LyapunovSection | None = None
-    operating_points: dict[str, OperatingPoint] = field(default_factory=dict)
     linear_systems: list[tuple[int, LinearSystem]] = field(default_factory=list)
     """(position, system): solved numerically after the first `position` assignments;
     the derivatives it determines have no assignment."""

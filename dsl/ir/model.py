@@ -6,11 +6,11 @@ from dataclasses import dataclass, field
 import sympy
 
 from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
-from dynco.dsl.ir.embedded import EmbeddedSection
 from dynco.dsl.ir.blocks import LinearBlock
-from dynco.features.multibody.ir import MultibodyIR
+from dynco.dsl.ir.embedded import EmbeddedSection
 from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
+from dynco.features.multibody.ir import MultibodyIR
 
 
 @dataclass

@@ -12,13 +12,13 @@ from pathlib import Path
 
 import sympy
 
-from dynco.dsl.ir import model as ir
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
-from dynco.features.multibody.builder import Multibody
-from dynco.features.multibody.ir import MultibodyIR
+from dynco.dsl.ir import model as ir
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate import validate
 from dynco.dsl.yaml.model import load_model_file
+from dynco.features.multibody.builder import Multibody
+from dynco.features.multibody.ir import MultibodyIR
 
 Value = float | int | str | sympy.Expr
 

@@ -4,13 +4,13 @@ from __future__ import annotations
 import networkx as nx
 import sympy
 
-from dynco.dsl.ir import model as ir
 from dynco.dsl.expr import TIME, derivatives_in, names_in
+from dynco.dsl.ir import model as ir
+from dynco.dsl.names import check_identifier, check_model_name
+from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate.analysis import validate_analysis_sections
 from dynco.dsl.validate.blocks import validate_blocks
 from dynco.features.multibody.validate import validate_multibody
-from dynco.dsl.names import check_identifier, check_model_name
-from dynco.dsl.source import DyncoError, SourceLoc
 
 _KINDS = (("parameter", "parameters"), ("input", "inputs"), ("state", "states"),
           ("variable", "variables"), ("output", "outputs"), ("component", "components"))

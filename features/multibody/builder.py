@@ -16,9 +16,9 @@ from typing import Callable, Sequence
 
 import sympy
 
-from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.features.multibody import ir as mb
 
 Value = float | int | str | sympy.Expr
 ToExpr = Callable[[Value, SourceLoc], sympy.Expr]

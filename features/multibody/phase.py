@@ -22,9 +22,9 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatEquation, FlatModel, FlatVariable
 from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
-from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.features.multibody import ir as mb
 
 Vec = tuple[sympy.Expr, sympy.Expr, sympy.Expr]
 Mat = tuple[Vec, Vec, Vec]

@@ -4,9 +4,9 @@ from __future__ import annotations
 import sympy
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dynco.features.multibody import ir as mb
 from dynco.dsl.source import DyncoError
 from dynco.dsl.yaml.nodes import NodeReader
+from dynco.features.multibody import ir as mb
 
 SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures")
 COORDINATE_KEYS = ("start", "unit", "doc")

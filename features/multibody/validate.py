@@ -6,11 +6,11 @@ from typing import Callable, Iterable
 import networkx as nx
 import sympy
 
-from dynco.dsl.ir import model as ir
-from dynco.features.multibody import ir as mb
 from dynco.dsl.expr import TIME, derivatives_in, names_in
+from dynco.dsl.ir import model as ir
 from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.features.multibody import ir as mb
 
 MemberKind = Callable[[ir.ModelIR, str], "str | None"]
 

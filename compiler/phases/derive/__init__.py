@@ -13,24 +13,35 @@ from dynco.dsl.source import DyncoError
 
 def derive(ode: OdeSystem) -> DerivedModel:
     """Substitute the assignments, differentiate, and share common subexpressions."""
+    recorded = recorded_columns(ode)
     if ode.linear_systems:
-        rhs, jacobian, columns, program = program_blocks(ode)
+        rhs, jacobian, column_block, program = program_blocks(ode, recorded)
         values = None
     else:
         values = substituted_assignments(ode)
-        rhs, jacobian, columns = _inlined_blocks(ode, values)
+        rhs, jacobian, column_block = _inlined_blocks(ode, values, recorded)
         program = None
     params = ode.parameters
     n_free = sum(1 for p in params if p.free)
     return DerivedModel(
         name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
-        n_free=n_free, column_names=[name for name, _ in ode.columns],
+        n_free=n_free, column_names=[name for name, _ in recorded],
         n_outputs=len(ode.outputs),
         dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
-        rhs=rhs, jacobian=jacobian, columns=columns,
+        rhs=rhs, jacobian=jacobian, columns=column_block,
         experiment=ode.experiment, sources=ode.sources, program=program,
         **_discrete_blocks(ode, program, values))
+
+
+def recorded_columns(ode: OdeSystem) -> list[tuple[str, sympy.Expr]]:
+    """What the targets record, by name: top-level outputs, states, algebraic variables,
+    then discrete states."""
+    recorded = list(ode.outputs) + [(s.name, symbol(s.name)) for s in ode.states]
+    recorded += [(name, symbol(name)) for name in ode.variables]
+    if ode.discrete is not None:
+        recorded += [(st.name, symbol(st.name)) for st in ode.discrete.states]
+    return recorded
 
 
 def substituted_assignments(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
@@ -57,7 +68,8 @@ def _discrete_blocks(ode: OdeSystem, program, values) -> dict:
             [(j, e.xreplace(values)) for j, e in enumerate(ode.discrete.updates)]))
 
 
-def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr]
+def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr],
+                    recorded: list[tuple[str, sympy.Expr]]
                     ) -> tuple[CodeBlock, CodeBlock, CodeBlock]:
     """rhs, analytic Jacobian and columns with every assignment substituted."""
     f = [values[d] for d in ode.derivatives]
@@ -68,7 +80,7 @@ def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr]
     return (shared_subexpressions(list(enumerate(f))),
             shared_subexpressions([(k, e) for k, e in jac if e != 0]),
             shared_subexpressions(
-                [(i, e.xreplace(values)) for i, (_, e) in enumerate(ode.columns)]))
+                [(i, e.xreplace(values)) for i, (_, e) in enumerate(recorded)]))
 
 
 def _regular(expr: sympy.Expr) -> sympy.Expr:

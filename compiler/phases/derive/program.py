@@ -15,11 +15,13 @@ from dynco.compiler.ir.system import OdeSystem, derivative_symbol
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 
 
-def program_blocks(ode: OdeSystem) -> tuple[CodeBlock, CodeBlock, CodeBlock, Program]:
-    """rhs (reading the program's values), an empty Jacobian, columns, and the program."""
+def program_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
+                   ) -> tuple[CodeBlock, CodeBlock, CodeBlock, Program]:
+    """rhs (reading the program's values), an empty Jacobian, the recorded columns, and
+    the program."""
     program = build_program(ode)
     rhs = CodeBlock([], list(enumerate(ode.derivatives)))
-    columns = CodeBlock([], [(i, e) for i, (_, e) in enumerate(ode.columns)])
+    columns = CodeBlock([], [(i, e) for i, (_, e) in enumerate(recorded)])
     return rhs, CodeBlock([], []), columns, program
 
 

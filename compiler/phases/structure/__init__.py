@@ -51,17 +51,13 @@ def analyse_structure(flat: FlatModel) -> OdeSystem:
         if var.expr is not None:
             nodes[symbol(name)] = _Node(symbol(name), None, var.expr, var.loc, name)
     assignments, systems = _solve_in_order(nodes)
-    columns = [(n, out.expr) for n, out in flat.outputs.items()]
-    columns += [(n, symbol(n)) for n in flat.states]
-    columns += [(n, symbol(n)) for n, v in flat.variables.items() if not v.alias]
-    discrete = schedule(flat)
-    if discrete is not None:
-        columns += [(st.name, symbol(st.name)) for st in discrete.states]
-    return OdeSystem(flat.name, flat.doc, flat.loc, list(flat.states.values()),
-                     _order_parameters(flat), assignments,
-                     [derivative_symbol(s) for s in flat.states], columns, flat.experiment,
-                     flat.sources, list(flat.outputs), flat.equations, flat.lyapunov,
-                     flat.operating_points, linear_systems=systems, discrete=discrete)
+    return OdeSystem(
+        flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
+        assignments, [derivative_symbol(s) for s in flat.states],
+        outputs=[(n, out.expr) for n, out in flat.outputs.items()],
+        variables=[n for n, v in flat.variables.items() if not v.alias],
+        experiment=flat.experiment, sources=flat.sources, linear_systems=systems,
+        discrete=schedule(flat))
 
 
 def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:

@@ -1,4 +1,4 @@
-"""flatten: hierarchical ModelIR -> FlatModel with dotted names and connections expanded."""
+"""flatten: hierarchical ModelIR -> FlatModel, dotted names, connections and blocks expanded."""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -8,18 +8,17 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
-from dynco.features.multibody.flatten import merge_multibody, prefixed_multibody
-from dynco.compiler.phases.blocks import lower_blocks
-from dynco.dsl.ir import model as ir
+from dynco.compiler.phases.flatten.blocks import lower_blocks
 from dynco.dsl.expr import names_in, symbol
+from dynco.dsl.ir import model as ir
+from dynco.features.multibody.flatten import merge_multibody, prefixed_multibody
 from dynco.features.multibody.ir import MultibodyIR
 
 
 def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment,
-                     sources=model.sources, lyapunov=model.lyapunov,
-                     operating_points=model.operating_points)
+                     sources=model.sources)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
