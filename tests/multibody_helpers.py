@@ -19,7 +19,7 @@ def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray,
     env[symbol("time")] = sympy.Float(0)
     for sym, expr in ode.assignments:
         env[sym] = expr.xreplace(env)
-    system = next(s for _, s in ode.linear_systems if s.method == CHOLESKY)
+    system = next(s for s in ode.linear_systems if s.method == CHOLESKY)
     n = system.size
     mass = np.zeros((n, n))
     for (row, col), expr in system.matrix.items():

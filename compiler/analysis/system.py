@@ -81,12 +81,11 @@ def closed_loop(products: Products, overrides: dict[str, float] | None = None) -
 def _signals(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
     """Every assignment, and every linear system solved symbolically, in evaluation order."""
     signals: dict[sympy.Symbol, sympy.Expr] = {}
-    systems = sorted(ode.linear_systems, key=lambda item: item[0])
-    for position in range(len(ode.assignments) + 1):
-        for _, system in (item for item in systems if item[0] == position):
-            signals.update(_solved(system, signals))
-        if position < len(ode.assignments):
-            sym, expr = ode.assignments[position]
+    for block in ode.blocks:
+        if isinstance(block, LinearSystem):
+            signals.update(_solved(block, signals))
+            continue
+        for sym, expr in block.assignments:
             signals[sym] = expr.xreplace(signals)
     return signals
 

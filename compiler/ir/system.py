@@ -1,11 +1,12 @@
 """The equation system after structure analysis: what every target and analysis reads.
 
-x' = f(t, x, p) as assignments in evaluation order, with the derivatives that numerically
-solved linear systems determine in between, and the sampled blocks on one schedule.
+x' = f(t, x, p) as blocks in evaluation order: explicit assignments, and linear systems
+solved numerically in between; the sampled blocks on one schedule. The block list is where
+a DAE's implicit and torn blocks will stand.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import sympy
 
@@ -29,8 +30,19 @@ class DiscreteSchedule:
 
 
 @dataclass
+class ExplicitBlock:
+    """Unknowns computed one after another, each from those before it."""
+
+    assignments: list[tuple[sympy.Symbol, sympy.Expr]]
+
+
+Block = ExplicitBlock | LinearSystem
+"""A LinearSystem block determines its derivatives numerically: they have no assignment."""
+
+
+@dataclass
 class OdeSystem:
-    """x' = f(t, x, p): assignments evaluated in order give every derivative."""
+    """x' = f(t, x, p): the blocks, evaluated in order, give every derivative."""
 
     name: str
     doc: str
@@ -38,7 +50,8 @@ class OdeSystem:
     states: list[FlatState]
     parameters: list[FlatParameter]
     """Free parameters first (declaration order), then dependent ones in evaluation order."""
-    assignments: list[tuple[sympy.Symbol, sympy.Expr]]
+    blocks: list[Block]
+    """In evaluation order."""
     derivatives: list[sympy.Symbol]
     """The symbol that holds der(x) for each state, in state order."""
     outputs: list[tuple[str, sympy.Expr]]
@@ -48,11 +61,17 @@ class OdeSystem:
     and outputs)."""
     experiment: ir.Experiment
     sources: tuple[str, ...]
-    linear_systems: list[tuple[int, LinearSystem]] = field(default_factory=list)
-    """(position, system): solved numerically after the first `position` assignments;
-    the derivatives it determines have no assignment."""
     discrete: DiscreteSchedule | None = None
     """The sampled blocks; their states are known symbols here, like parameters."""
+
+    @property
+    def assignments(self) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+        """Every explicit assignment, in evaluation order."""
+        return [a for b in self.blocks if isinstance(b, ExplicitBlock) for a in b.assignments]
+
+    @property
+    def linear_systems(self) -> list[LinearSystem]:
+        return [b for b in self.blocks if isinstance(b, LinearSystem)]
 
 
 def derivative_symbol(state: str) -> sympy.Symbol:

@@ -26,18 +26,16 @@ def program_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
 
 
 def build_program(ode: OdeSystem) -> Program:
+    """One step per block: an assign step per explicit block, a solve step per system."""
     slots: dict[sympy.Symbol, int] = {}
     steps: list[AssignStep | SolveStep] = []
-    start = 0
-    for position, system in ode.linear_systems + [(len(ode.assignments), None)]:
-        segment = ode.assignments[start:position]
-        for sym, _ in segment:
+    for block in ode.blocks:
+        if isinstance(block, LinearSystem):
+            steps.append(_solve_step(block, slots))
+            continue
+        for sym, _ in block.assignments:
             slots[sym] = len(slots)
-        if segment:
-            steps.append(_assign_step([(slots[s], e) for s, e in segment]))
-        if system is not None:
-            steps.append(_solve_step(system, slots))
-        start = position
+        steps.append(_assign_step([(slots[s], e) for s, e in block.assignments]))
     return Program(len(slots), steps, slots)
 
 

@@ -17,7 +17,7 @@ from sympy.solvers.solveset import NonlinearError
 
 from dynco.compiler.ir.flat import FlatModel, FlatParameter
 from dynco.compiler.ir.linear_system import LinearSystem
-from dynco.compiler.ir.system import OdeSystem, derivative_symbol
+from dynco.compiler.ir.system import Block, ExplicitBlock, OdeSystem, derivative_symbol
 from dynco.compiler.phases.structure.discrete import schedule
 from dynco.dsl.expr import der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -50,14 +50,12 @@ def analyse_structure(flat: FlatModel) -> OdeSystem:
     for name, var in flat.variables.items():
         if var.expr is not None:
             nodes[symbol(name)] = _Node(symbol(name), None, var.expr, var.loc, name)
-    assignments, systems = _solve_in_order(nodes)
     return OdeSystem(
         flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
-        assignments, [derivative_symbol(s) for s in flat.states],
+        _solve_in_order(nodes), [derivative_symbol(s) for s in flat.states],
         outputs=[(n, out.expr) for n, out in flat.outputs.items()],
         variables=[n for n, v in flat.variables.items() if not v.alias],
-        experiment=flat.experiment, sources=flat.sources, linear_systems=systems,
-        discrete=schedule(flat))
+        experiment=flat.experiment, sources=flat.sources, discrete=schedule(flat))
 
 
 def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:
@@ -155,8 +153,9 @@ def _system_block(block: list[_Node]) -> LinearSystem:
     return system
 
 
-def _solve_in_order(nodes: dict[sympy.Symbol, _Node]
-                    ) -> tuple[list[tuple[sympy.Symbol, sympy.Expr]], list[tuple[int, LinearSystem]]]:
+def _solve_in_order(nodes: dict[sympy.Symbol, _Node]) -> list[Block]:
+    """The strongly connected components in topological order, each solved; consecutive
+    assignments form one explicit block."""
     graph = nx.DiGraph()
     graph.add_nodes_from(nodes)
     for sym, node in nodes.items():
@@ -164,16 +163,17 @@ def _solve_in_order(nodes: dict[sympy.Symbol, _Node]
         graph.add_edges_from((dep, sym) for dep in expr.free_symbols & nodes.keys()
                              if dep != sym or node.residual is None)
     condensed = nx.condensation(graph)
-    assignments: list[tuple[sympy.Symbol, sympy.Expr]] = []
-    systems: list[tuple[int, LinearSystem]] = []
+    blocks: list[Block] = []
     for block_id in nx.topological_sort(condensed):
         members = sorted(condensed.nodes[block_id]["members"], key=lambda s: s.name)
         block = [nodes[m] for m in members]
         if any(node.system is not None for node in block):
-            systems.append((len(assignments), _system_block(block)))
-            continue
-        assignments.extend(_solve_block(block))
-    return assignments, systems
+            blocks.append(_system_block(block))
+        elif blocks and isinstance(blocks[-1], ExplicitBlock):
+            blocks[-1].assignments.extend(_solve_block(block))
+        else:
+            blocks.append(ExplicitBlock(_solve_block(block)))
+    return blocks
 
 
 def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:
