@@ -57,7 +57,9 @@ def find_equilibrium(loop: ClosedLoop, point_name: str | None = None,
     if _is_identically_equilibrium(loop, guess, held, frozen, values):
         return Equilibrium(point_name, frozen, numeric_guess, values, sympy.Matrix(guess), 0, 0.0)
     states, iterations, residual = _newton(loop, values, frozen, numeric_guess, point_name)
-    return Equilibrium(point_name, frozen, states, values, None, iterations, residual)
+    found = Equilibrium(point_name, frozen, states, values, None, iterations, residual)
+    _refuse_singular_point(loop, found, numeric_guess, point_name)
+    return found
 
 
 def _operating_point(loop: ClosedLoop, name: str):
@@ -103,18 +105,19 @@ def _newton(loop: ClosedLoop, values: dict[sympy.Symbol, float], time: float,
 
 def _iterate(loop: ClosedLoop, f, jac, x: np.ndarray, nominal: np.ndarray,
              point_name: str | None) -> tuple[list[float], int, float]:
+    previous = x
     for iteration in range(MAX_ITERATIONS + 1):
         value, slope = np.array(f(x), dtype=float), np.array(jac(x), dtype=float)
+        if not np.all(np.isfinite(value)) or not np.all(np.isfinite(slope)):
+            _not_finite(loop, previous, np.array(f(previous), dtype=float), point_name)
         scale = np.maximum(nominal, np.abs(x))
         row_scale = np.abs(slope) @ scale + np.finfo(float).tiny
         worst = float(np.max(np.abs(value) / row_scale)) if len(x) else 0.0
-        if not np.all(np.isfinite(value)) or not np.all(np.isfinite(slope)):
-            break
         if worst <= TOLERANCE:
             return x.tolist(), iteration, worst
         step = scale * np.linalg.lstsq(slope * scale / row_scale[:, None],
                                        -value / row_scale, rcond=None)[0]
-        x = _damped(f, x, step, row_scale)
+        previous, x = x, _damped(f, x, step, row_scale)
     _no_equilibrium(loop, x, np.array(f(x), dtype=float), point_name)
 
 
@@ -131,14 +134,70 @@ def _damped(f, x: np.ndarray, step: np.ndarray, row_scale: np.ndarray) -> np.nda
     return x + length * step
 
 
+def _not_finite(loop: ClosedLoop, x: np.ndarray, value: np.ndarray,
+                point_name: str | None) -> None:
+    """Newton's next step leaves the model's domain (a division by zero, a NaN) from `x`."""
+    at = ", ".join(f"{s.name} = {v:.6g}" for s, v in zip(loop.ode.states, x))
+    bad = [k for k in range(len(value)) if not np.isfinite(value[k])]
+    what = f"der({loop.ode.states[bad[0]].name}) is {value[bad[0]]} at {at}" if bad else \
+        f"the next step from {at} leaves it"
+    state = loop.ode.states[bad[0] if bad else 0]
+    raise DyncoError(f"no equilibrium found near {_source(point_name)}: Newton's method "
+                     f"left the model's domain (a division by zero or a NaN): {what}",
+                     _point_loc(loop, point_name, state), _point_hint(loop))
+
+
 def _no_equilibrium(loop: ClosedLoop, x: np.ndarray, value: np.ndarray,
                     point_name: str | None) -> None:
-    worst = int(np.nanargmax(np.abs(value))) if len(value) else 0
+    worst = int(np.argmax(np.abs(value))) if len(value) else 0
     state = loop.ode.states[worst]
-    where = f"operating point {point_name!r}" if point_name else "the start values"
-    loc = loop.ode.operating_points[point_name].loc if point_name else state.loc
     raise DyncoError(
-        f"no equilibrium found near {where}: after {MAX_ITERATIONS} Newton steps "
-        f"der({state.name}) is still {value[worst]:.4g} at {state.name} = {x[worst]:.6g}", loc,
-        "the model may have no equilibrium with the inputs held and time frozen; "
-        "give a better guess in an operating point (operating_points:), or another --time")
+        f"no equilibrium found near {_source(point_name)}: after {MAX_ITERATIONS} Newton "
+        f"steps der({state.name}) is still {value[worst]:.4g} at {state.name} = "
+        f"{x[worst]:.6g}", _point_loc(loop, point_name, state), _point_hint(loop))
+
+
+def _point_loc(loop: ClosedLoop, point_name: str | None, state):
+    return loop.ode.operating_points[point_name].loc if point_name else state.loc
+
+
+def _point_hint(loop: ClosedLoop) -> str:
+    held = ", ".join(f"{u.name} = {loop.values[u]:g}" for u in loop.inputs)
+    inputs = f"the inputs are held at {held}; set them (--param NAME=VALUE) or " if held else ""
+    return (f"the model may have no equilibrium with the inputs held and time frozen: "
+            f"{inputs}give a better guess in an operating point (operating_points:), "
+            "or another --time")
+
+
+SINGULAR = 1e-8
+"""A divisor this small relative to its size at the start values counts as zero."""
+
+
+def _refuse_singular_point(loop: ClosedLoop, found: Equilibrium, guess: list[float],
+                           point_name: str | None) -> None:
+    """Newton may converge onto a singularity (a magnet's gap and current both at zero):
+    there the linearisation is meaningless, so say so instead of printing it."""
+    at_point = found.substitution(loop)
+    at_start = dict(at_point) | dict(zip(loop.states, guess))
+    for k, rhs in enumerate(loop.rhs):
+        for divisor in _divisors(rhs):
+            here, there = _value(divisor, at_point), _value(divisor, at_start)
+            if abs(here) <= SINGULAR * max(abs(there), np.finfo(float).tiny):
+                state = loop.ode.states[k]
+                raise DyncoError(
+                    f"the operating point found from {_source(point_name)} is singular: "
+                    f"der({state.name}) divides by {sympy.sstr(divisor)}, which is {here:.3g} "
+                    f"there ({there:.3g} at the start); its linearisation would not be "
+                    "trustworthy", _point_loc(loop, point_name, state), _point_hint(loop))
+
+
+def _source(point_name: str | None) -> str:
+    return f"operating point {point_name!r}" if point_name else "the start values"
+
+
+def _divisors(expr: sympy.Expr) -> set[sympy.Expr]:
+    return {p.base for p in expr.atoms(sympy.Pow) if p.exp.is_negative}
+
+
+def _value(expr: sympy.Expr, point: dict) -> float:
+    return float(expr.xreplace({s: sympy.Float(v, 17) for s, v in point.items()}))
