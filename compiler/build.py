@@ -11,10 +11,10 @@ import os
 import re
 import shutil
 import subprocess
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from dynco.compiler.scratch import release, scratch_dir
 from dynco.dsl.source import DyncoError, SourceLoc
 
 C_FLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic")
@@ -102,6 +102,10 @@ def build_embedded_host(stem: str, files: dict[str, str], runtime_headers: tuple
         *[str(work / s) for s in sources], "-lm"])
 
 
+_UNMARKED_ORPHAN_SECONDS = 3600.0
+"""Scratch folders of dynco versions before the owner mark: orphans once this old."""
+
+
 def _cached_compile(name: str, files: dict[str, str], flags, command) -> Path:
     """Write `files` into a fresh folder, run `command(folder)` to build `name` there, and
     keep the folder in the cache under the digest of the files and flags."""
@@ -110,12 +114,12 @@ def _cached_compile(name: str, files: dict[str, str], flags, command) -> Path:
     executable = target / name
     if executable.is_file():
         return executable
-    target.parent.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix=f".{key}-", dir=target.parent))
+    work = scratch_dir(target.parent, ".", unmarked_after=_UNMARKED_ORPHAN_SECONDS)
     try:
         for file_name, text in files.items():
             (work / file_name).write_text(text)
         _run_compiler(command(work), name)
+        release(work)
         try:
             os.replace(work, target)
         except OSError:  # another process finished the same build first

@@ -12,9 +12,9 @@ import hashlib
 import json
 import os
 import shutil
-import tempfile
 from pathlib import Path
 
+from dynco.compiler.scratch import release, scratch_dir
 from dynco.dsl.source import DyncoError, SourceLoc
 
 MANIFEST = ".dynco-build.json"
@@ -48,12 +48,12 @@ def check_writable(out_dir: Path) -> None:
 
 
 def _publish_new(out_dir: Path, files: dict[str, Content]) -> Path:
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
+    staging = scratch_dir(out_dir.parent, f".{out_dir.name}-")
     try:
         for name, content in files.items():
             _write(staging / name, content)
         _write_manifest(staging, files)
+        release(staging)
         os.replace(staging, out_dir)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
