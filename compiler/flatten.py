@@ -45,6 +45,9 @@ class FlatVariable:
     doc: str
     loc: SourceLoc
     alias: bool = False
+    definition: str = ""
+    """What defines it, for messages (a connected input: its connect line); default
+    "the definition of <name>"."""
 
 
 @dataclass
@@ -139,7 +142,8 @@ class _Flattener:
     def __init__(self, flat: FlatModel) -> None:
         self.flat = flat
 
-    def add(self, model: ir.ModelIR, prefix: str, connected: dict[str, sympy.Expr],
+    def add(self, model: ir.ModelIR, prefix: str,
+            connected: dict[str, tuple[sympy.Expr, ir.Connection]],
             overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
         """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
         rename = _renamer(prefix)
@@ -194,10 +198,13 @@ class _Flattener:
                                                              measure.doc, measure.loc)
         self.flat.multibody = merge_multibody(self.flat.multibody, renamed)
 
-    def add_input(self, name: str, inp: ir.Input, source: sympy.Expr | None, rename) -> None:
+    def add_input(self, name: str, inp: ir.Input,
+                  source: tuple[sympy.Expr, ir.Connection] | None, rename) -> None:
         if source is not None:
-            self.flat.variables[name] = FlatVariable(name, source, inp.unit, inp.doc, inp.loc,
-                                                     alias=True)
+            expr, conn = source
+            self.flat.variables[name] = FlatVariable(
+                name, expr, inp.unit, inp.doc, conn.loc, alias=True,
+                definition=f"the connection `{conn.source} -> {conn.target}`")
             return
         value = sympy.Integer(0) if inp.value is None else rename(inp.value)
         self.flat.parameters[name] = FlatParameter(name, value, inp.unit, inp.doc, inp.loc,
@@ -206,7 +213,7 @@ class _Flattener:
     def add_component(self, prefix: str, comp_name: str, component: ir.Component,
                       connections: list[ir.Connection], rename) -> None:
         sub_prefix = f"{prefix}{comp_name}."
-        connected = {conn.target.partition(".")[2]: symbol(prefix + conn.source)
+        connected = {conn.target.partition(".")[2]: (symbol(prefix + conn.source), conn)
                      for conn in connections if conn.target.partition(".")[0] == comp_name}
         overrides = ({k: rename(o.value) for k, o in component.parameters.items()},
                      {k: rename(o.value) for k, o in component.starts.items()})

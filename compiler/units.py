@@ -51,7 +51,7 @@ def check_units(flat: FlatModel) -> FlatModel:
         checker.equal(eq.lhs, eq.rhs, f"equation `{eq.text}`", eq.loc)
     for name, var in flat.variables.items():
         if var.expr is not None:
-            checker.equal(symbol(name), var.expr, f"the definition of {name}",
+            checker.equal(symbol(name), var.expr, var.definition or f"the definition of {name}",
                           var.loc)
     for name, out in flat.outputs.items():
         checker.equal(symbol(name), out.expr, f"output {name}", out.loc)

@@ -73,3 +73,24 @@ def test_check_summary(write_model, capsys):
     out = capsys.readouterr().out
     assert "model Spring: 2 states, 2 equations" in out
     assert "units consistent" in out and "x0=0.1 [m]" in out
+
+
+def test_a_unit_mismatch_on_a_connection_points_at_the_connect_line(write_model, capsys):
+    path = write_model("""
+        model: Loop
+        components:
+          ctrl: {model: hydraulic/p_controller}
+        inputs:
+          r: {value: 0, unit: m}
+        states:
+          y: {start: 1, unit: s}
+        connect:
+          - r -> ctrl.yd
+          - y -> ctrl.y
+        equations:
+          - der(y) = 1
+        """)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:10:5: error: unit mismatch in the connection `y -> ctrl.y`: `ctrl.y` is m " \
+           "but `y` is s" in err
