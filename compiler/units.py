@@ -1,11 +1,11 @@
 """units: dimension check of every equation (pint), values converted to coherent SI.
 
-Rules for literal numbers, because a literal may carry an implicit unit:
-* an integer or rational factor (4*beta, 1/2*m*v^2) is dimensionless;
-* a decimal factor (0.5*pi*time) takes whatever unit its product needs;
+Literal numbers, however they are spelled (4, 4.0, 1/2, 0.5, 1e-3):
+* a number in a product or a power is dimensionless (4*beta, 0.5*m*v^2, 0.31*x/L);
 * a bare number in a sum, comparison, if_else, min or max (x + 1, time <= 1)
   takes the unit of the other operands.
-Symbols without a declared unit take whatever unit they need.
+A coefficient that carries a unit is a parameter with that unit. Symbols without a
+declared unit take whatever unit they need.
 """
 from __future__ import annotations
 
@@ -162,7 +162,7 @@ class _Checker:
 
     def dim(self, expr: sympy.Expr) -> Dim | None:
         if expr.is_Number:
-            return DIMENSIONLESS if expr.is_Rational else FREE
+            return DIMENSIONLESS
         if expr.is_Symbol:
             return self.dims.get(expr.name, FREE)
         if isinstance(expr, sympy.NumberSymbol) or expr in (sympy.true, sympy.false):
@@ -200,11 +200,11 @@ class _Checker:
         return DIMENSIONLESS
 
     def product(self, factors) -> Dim | None:
+        dims = [self.dim(factor) for factor in factors]  # every factor checked inside
+        if any(dim is FREE for dim in dims):
+            return FREE
         total: Dim = DIMENSIONLESS
-        for factor in factors:
-            dim = self.dim(factor)
-            if dim is FREE:
-                return FREE
+        for dim in dims:
             total = _mul(total, dim)
         return total
 

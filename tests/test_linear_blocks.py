@@ -52,9 +52,10 @@ SAMPLED = """
 model: Sampled
 parameters:
   r: {value: 1}
+  w: {value: 2.0, unit: 1/s}
 blocks:
   hold: {tf: {num: [1], den: [1, 3]}, input: r, output: yz, period: 0.1, discretize: zoh}
-  integrator: {tf: {num: [1], den: [1, 0]}, input: cos(2.0*time), output: yi,
+  integrator: {tf: {num: [1], den: [1, 0]}, input: cos(w*time), output: yi,
                period: 0.05, discretize: tustin}
   filter: {tf: {num: [0.5], den: [1, -0.5]}, input: r, output: yf, period: 0.1,
            discretize: none}

@@ -94,3 +94,48 @@ def test_a_unit_mismatch_on_a_connection_points_at_the_connect_line(write_model,
     err = capsys.readouterr().err
     assert f"{path}:10:5: error: unit mismatch in the connection `y -> ctrl.y`: `ctrl.y` is m " \
            "but `y` is s" in err
+
+
+@pytest.mark.parametrize("expr", ["-2*time^7 + 7*time^6", "-2.0*time^7 + 7.0*time^6",
+                                  "-2e0*time^7 + 7/1*time^6"])
+def test_the_literal_rule_does_not_depend_on_spelling(write_model, capsys, expr):
+    path = write_model(f"""
+        model: Poly
+        states:
+          x: {{start: 0, unit: 1}}
+        equations:
+          - der(x) = {expr}
+        """)
+    assert main(["check", str(path)]) == 2
+    assert f"{path}:5:5: error: unit mismatch" in capsys.readouterr().err
+
+
+def test_a_coefficient_with_a_unit_is_a_parameter(write_model):
+    path = write_model("""
+        model: Poly
+        parameters:
+          T: {value: 1, unit: s}
+        states:
+          x: {start: 0, unit: 1}
+        equations:
+          - T*der(x) = -2.0*(time/T)^7 + 7*(time/T)^6
+        experiment: {stop_time: 1, rtol: 1e-10, atol: 1e-12}
+        """)
+    assert simulate(path).x[-1] == pytest.approx(-2 / 8 + 1, rel=1e-8)
+
+
+def test_a_unit_error_behind_a_decimal_factor_is_found(write_model, capsys):
+    path = write_model("""
+        model: Road
+        parameters:
+          a: {value: 0.01, unit: m}
+          r: {value: 1, unit: 1/s}
+        states:
+          x: {start: 0, unit: m}
+        variables:
+          z: {expr: a*(0.0005*sin(21*x + 3.3)), unit: m}
+        equations:
+          - der(x) = r*z
+        """)
+    assert main(["check", str(path)]) == 2
+    assert f"{path}:8:3: error: unit mismatch" in capsys.readouterr().err

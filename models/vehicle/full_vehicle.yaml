@@ -45,6 +45,7 @@ parameters:
   h_bump: {value: 0.04, unit: m, doc: obstacle height}
   l_bump: {value: 0.5, unit: m, doc: obstacle length}
   a_rough: {value: 0.0, unit: m, doc: amplitude scale of the random profile (0 = smooth road)}
+  L_road: {value: 1, unit: m, doc: "length unit of the profile's wavenumbers (rad per L_road)"}
   F_sf:   {value: m_b*g*l_r/(2*(l_f + l_r)), unit: N, doc: static front spring load}
   F_sr:   {value: m_b*g*l_f/(2*(l_f + l_r)), unit: N, doc: static rear spring load}
   z0:     {value: R0 - (m_b*g/4 + m_c*g + m_w*g)/k_t + h_s, unit: m, doc: approximate static height of the body cg}
@@ -59,28 +60,28 @@ states:
   Fy_rr: {unit: N, doc: lagged lateral tyre force}
 variables:
   steer: {expr: "if_else(time > t_steer and time < t_steer + T_steer, delta_max*sin(2*pi*(time - t_steer)/T_steer), 0)", unit: rad}
-  zr_fl: {expr: "if_else(xc_fl > x_bump and xc_fl < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_fl - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_fl + 0.4) + 0.006*sin(0.77*xc_fl + 2.1) + 0.004*sin(1.9*xc_fl + 4.0) + 0.002*sin(4.3*xc_fl + 1.3) + 0.001*sin(9.7*xc_fl + 5.2) + 0.0005*sin(21*xc_fl + 3.3) + 0.0004*sin(0.53*yc_fl + 1.1))", unit: m}
+  zr_fl: {expr: "if_else(xc_fl > x_bump and xc_fl < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_fl - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_fl/L_road + 0.4) + 0.006*sin(0.77*xc_fl/L_road + 2.1) + 0.004*sin(1.9*xc_fl/L_road + 4.0) + 0.002*sin(4.3*xc_fl/L_road + 1.3) + 0.001*sin(9.7*xc_fl/L_road + 5.2) + 0.0005*sin(21*xc_fl/L_road + 3.3) + 0.0004*sin(0.53*yc_fl/L_road + 1.1))", unit: m}
   Fz_fl: {expr: "max(k_t*(R0 - (zc_fl - zr_fl)), 0)", unit: N, doc: tyre load}
   sx_fl: {expr: "(R0*om_fl - vl_fl)/(abs(vl_fl) + v_eps)", unit: 1, doc: longitudinal slip}
   sy_fl: {expr: "-vt_fl/(abs(vl_fl) + v_eps)", unit: 1, doc: lateral slip (slip angle)}
   sn_fl: {expr: "sqrt((C_x*sx_fl)^2 + (C_y*sy_fl)^2) + 1e-9", unit: 1}
   sat_fl: {expr: "mu*tanh(sn_fl/mu)/sn_fl", unit: 1, doc: friction saturation}
   F_fl: {expr: "F_sf + k_f*s_fl*(1 + (s_fl/s_prog)^2) + if_else(ds_fl > 0, d_comp*ds_fl, d_reb*ds_fl)", unit: N, doc: suspension force}
-  zr_fr: {expr: "if_else(xc_fr > x_bump and xc_fr < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_fr - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_fr + 0.4) + 0.006*sin(0.77*xc_fr + 2.1) + 0.004*sin(1.9*xc_fr + 4.0) + 0.002*sin(4.3*xc_fr + 1.3) + 0.001*sin(9.7*xc_fr + 5.2) + 0.0005*sin(21*xc_fr + 3.3) + 0.0004*sin(0.53*yc_fr + 1.1))", unit: m}
+  zr_fr: {expr: "if_else(xc_fr > x_bump and xc_fr < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_fr - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_fr/L_road + 0.4) + 0.006*sin(0.77*xc_fr/L_road + 2.1) + 0.004*sin(1.9*xc_fr/L_road + 4.0) + 0.002*sin(4.3*xc_fr/L_road + 1.3) + 0.001*sin(9.7*xc_fr/L_road + 5.2) + 0.0005*sin(21*xc_fr/L_road + 3.3) + 0.0004*sin(0.53*yc_fr/L_road + 1.1))", unit: m}
   Fz_fr: {expr: "max(k_t*(R0 - (zc_fr - zr_fr)), 0)", unit: N, doc: tyre load}
   sx_fr: {expr: "(R0*om_fr - vl_fr)/(abs(vl_fr) + v_eps)", unit: 1, doc: longitudinal slip}
   sy_fr: {expr: "-vt_fr/(abs(vl_fr) + v_eps)", unit: 1, doc: lateral slip (slip angle)}
   sn_fr: {expr: "sqrt((C_x*sx_fr)^2 + (C_y*sy_fr)^2) + 1e-9", unit: 1}
   sat_fr: {expr: "mu*tanh(sn_fr/mu)/sn_fr", unit: 1, doc: friction saturation}
   F_fr: {expr: "F_sf + k_f*s_fr*(1 + (s_fr/s_prog)^2) + if_else(ds_fr > 0, d_comp*ds_fr, d_reb*ds_fr)", unit: N, doc: suspension force}
-  zr_rl: {expr: "if_else(xc_rl > x_bump and xc_rl < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_rl - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_rl + 0.4) + 0.006*sin(0.77*xc_rl + 2.1) + 0.004*sin(1.9*xc_rl + 4.0) + 0.002*sin(4.3*xc_rl + 1.3) + 0.001*sin(9.7*xc_rl + 5.2) + 0.0005*sin(21*xc_rl + 3.3) + 0.0004*sin(0.53*yc_rl + 1.1))", unit: m}
+  zr_rl: {expr: "if_else(xc_rl > x_bump and xc_rl < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_rl - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_rl/L_road + 0.4) + 0.006*sin(0.77*xc_rl/L_road + 2.1) + 0.004*sin(1.9*xc_rl/L_road + 4.0) + 0.002*sin(4.3*xc_rl/L_road + 1.3) + 0.001*sin(9.7*xc_rl/L_road + 5.2) + 0.0005*sin(21*xc_rl/L_road + 3.3) + 0.0004*sin(0.53*yc_rl/L_road + 1.1))", unit: m}
   Fz_rl: {expr: "max(k_t*(R0 - (zc_rl - zr_rl)), 0)", unit: N, doc: tyre load}
   sx_rl: {expr: "(R0*om_rl - vl_rl)/(abs(vl_rl) + v_eps)", unit: 1, doc: longitudinal slip}
   sy_rl: {expr: "-vt_rl/(abs(vl_rl) + v_eps)", unit: 1, doc: lateral slip (slip angle)}
   sn_rl: {expr: "sqrt((C_x*sx_rl)^2 + (C_y*sy_rl)^2) + 1e-9", unit: 1}
   sat_rl: {expr: "mu*tanh(sn_rl/mu)/sn_rl", unit: 1, doc: friction saturation}
   F_rl: {expr: "F_sr + k_r*s_rl*(1 + (s_rl/s_prog)^2) + if_else(ds_rl > 0, d_comp*ds_rl, d_reb*ds_rl)", unit: N, doc: suspension force}
-  zr_rr: {expr: "if_else(xc_rr > x_bump and xc_rr < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_rr - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_rr + 0.4) + 0.006*sin(0.77*xc_rr + 2.1) + 0.004*sin(1.9*xc_rr + 4.0) + 0.002*sin(4.3*xc_rr + 1.3) + 0.001*sin(9.7*xc_rr + 5.2) + 0.0005*sin(21*xc_rr + 3.3) + 0.0004*sin(0.53*yc_rr + 1.1))", unit: m}
+  zr_rr: {expr: "if_else(xc_rr > x_bump and xc_rr < x_bump + l_bump, h_bump/2*(1 - cos(2*pi*(xc_rr - x_bump)/l_bump)), 0) + a_rough*(0.010*sin(0.31*xc_rr/L_road + 0.4) + 0.006*sin(0.77*xc_rr/L_road + 2.1) + 0.004*sin(1.9*xc_rr/L_road + 4.0) + 0.002*sin(4.3*xc_rr/L_road + 1.3) + 0.001*sin(9.7*xc_rr/L_road + 5.2) + 0.0005*sin(21*xc_rr/L_road + 3.3) + 0.0004*sin(0.53*yc_rr/L_road + 1.1))", unit: m}
   Fz_rr: {expr: "max(k_t*(R0 - (zc_rr - zr_rr)), 0)", unit: N, doc: tyre load}
   sx_rr: {expr: "(R0*om_rr - vl_rr)/(abs(vl_rr) + v_eps)", unit: 1, doc: longitudinal slip}
   sy_rr: {expr: "-vt_rr/(abs(vl_rr) + v_eps)", unit: 1, doc: lateral slip (slip angle)}
