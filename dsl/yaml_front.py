@@ -113,7 +113,7 @@ class _Model:
                                  f"it is first defined at line {first.line}")
             if allowed is not None and key not in allowed:
                 raise DyncoError(f"unknown key {key!r} in {what}", self.loc(key_node),
-                                 _suggest(key, allowed))
+                                 _comma_hint(node, key) or _suggest(key, allowed))
             seen[key] = key_node
             out.append((key, key_node, value_node))
         return out
@@ -358,6 +358,14 @@ class _Model:
             if number <= 0:
                 raise DyncoError(f"{key} must be positive, got {number:g}", self.loc(value))
             setattr(exp, key, number)
+
+
+def _comma_hint(node: MappingNode, key: str) -> str | None:
+    """In `{expr: min(x, 0)}` YAML's comma ends the value: `0)` reads as a key."""
+    if not node.flow_style or not any(c in key for c in "()[]"):
+        return None
+    return ("a comma inside {...} separates keys in YAML: quote an expression that has "
+            "commas, e.g. {expr: \"min(max(v, -V), V)\", unit: V}")
 
 
 def _suggest(key: str, allowed: tuple[str, ...]) -> str:

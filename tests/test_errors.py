@@ -105,3 +105,11 @@ def test_cli_prints_no_traceback_as_a_process(write_model):
                           capture_output=True, text=True)
     assert done.returncode == 2
     assert "error:" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_flow_mapping_broken_by_a_comma_hints_at_quoting(write_model, capsys):
+    path = write_model(GOOD + "outputs:\n  s: {expr: min(max(h, -A), A), unit: m}\n")
+    status, err = _run_check(path, capsys)
+    assert status == 2
+    assert f"{path}:10:24: error: unknown key '-A)' in output s" in err
+    assert 'quote an expression that has commas, e.g. {expr: "min(max(v, -V), V)"' in err
