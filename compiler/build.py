@@ -28,13 +28,21 @@ class Sundials:
     include: Path
     lib: Path
     major: int
+    mpi: tuple[str, ...] = ()
+    """Compile and link flags of MPI, which SUNDIALS 7 built with MPI needs (mpi.h in its
+    types, MPI calls in sundials_core)."""
+
+    def compile_args(self) -> list[str]:
+        return [f"-I{self.include}", *(f for f in self.mpi if f.startswith("-I"))]
 
     def link_args(self) -> list[str]:
         libs = list(CVODE_LIBS) + (["sundials_core"] if self.major >= 7 else [])
+        mpi = [f for f in self.mpi if not f.startswith("-I")]
         if all((self.lib / f"lib{name}.a").is_file() for name in libs):
             # static SUNDIALS saves the dynamic loader's work at every start
-            return [str(self.lib / f"lib{name}.a") for name in libs] + ["-lm"]
-        return [f"-L{self.lib}", f"-Wl,-rpath,{self.lib}"] + [f"-l{n}" for n in libs] + ["-lm"]
+            return [str(self.lib / f"lib{name}.a") for name in libs] + mpi + ["-lm"]
+        return [f"-L{self.lib}", f"-Wl,-rpath,{self.lib}"] + [f"-l{n}" for n in libs] + \
+            mpi + ["-lm"]
 
 
 def cache_root() -> Path:
@@ -58,12 +66,29 @@ def find_sundials() -> Sundials:
     for prefix in prefixes:
         config = prefix / "include" / "sundials" / "sundials_config.h"
         if (prefix / "include" / "cvode" / "cvode.h").is_file() and config.is_file():
-            match = re.search(r"SUNDIALS_VERSION_MAJOR\s+(\d+)", config.read_text())
+            text = config.read_text()
+            match = re.search(r"SUNDIALS_VERSION_MAJOR\s+(\d+)", text)
             major = int(match.group(1)) if match else 6
-            return Sundials(prefix / "include", _lib_dir(prefix), major)
+            with_mpi = major >= 7 and re.search(r"^#define SUNDIALS_MPI_ENABLED 1", text, re.M)
+            return Sundials(prefix / "include", _lib_dir(prefix), major,
+                            _mpi_flags(prefix) if with_mpi else ())
     raise DyncoError("SUNDIALS (CVODE) was not found", SourceLoc("dynco"),
                      "install it with `sudo apt-get install libsundials-dev`, or set "
                      "SUNDIALS_DIR to its install prefix")
+
+
+def _mpi_flags(prefix: Path) -> tuple[str, ...]:
+    try:
+        done = subprocess.run(["pkg-config", "--cflags", "--libs", "mpi-c"], capture_output=True,
+                              text=True)
+    except OSError:
+        done = None
+    if done is None or done.returncode != 0:
+        raise DyncoError(f"SUNDIALS in {prefix} was built with MPI, and MPI's development "
+                         "files were not found (pkg-config mpi-c)", SourceLoc("dynco"),
+                         "install them with `sudo apt-get install libopenmpi-dev`, or set "
+                         "SUNDIALS_DIR to a SUNDIALS built without MPI")
+    return tuple(done.stdout.split())
 
 
 def _lib_dir(prefix: Path) -> Path:
@@ -83,10 +108,10 @@ def build_executable(stem: str, files: dict[str, str], runtime: tuple[str, ...])
     sundials = find_sundials()
     rt = runtime_dir()
     runtime_files = {name: (rt / name).read_text() for name in runtime + RUNTIME_HEADERS}
-    command_tail = [*C_FLAGS, f"-I{sundials.include}", *sundials.link_args()]
+    command_tail = [*C_FLAGS, *sundials.compile_args(), *sundials.link_args()]
     sources = [n for n in list(files) + list(runtime) if n.endswith(".c")]
     return _cached_compile(stem, {**files, **runtime_files}, command_tail, lambda work: [
-        compiler(), *C_FLAGS, f"-I{work}", f"-I{sundials.include}", "-o", str(work / stem),
+        compiler(), *C_FLAGS, f"-I{work}", *sundials.compile_args(), "-o", str(work / stem),
         *[str(work / s) for s in sources], *sundials.link_args()])
 
 
