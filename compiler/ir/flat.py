@@ -41,6 +41,9 @@ class FlatVariable:
     doc: str
     loc: SourceLoc
     alias: bool = False
+    definition: str = ""
+    """What defines it, for messages (a connected input: its connect line); default
+    "the definition of <name>"."""
 
 
 @dataclass
