@@ -69,7 +69,8 @@ def closed_loop(products: Products, overrides: dict[str, float] | None = None) -
     for name, value in (overrides or {}).items():
         values[symbol(resolve_parameter(ode, name, free_only=True))] = float(value)
     loop = ClosedLoop(
-        ode=ode, model=products.model, equations=products.flat.equations, states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
+        ode=ode, model=products.model, equations=products.flat.equations,
+        states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
         parameters=[symbol(p.name) for p in free if not p.is_input],
         inputs=[symbol(p.name) for p in free if p.is_input], values=values,
         parameter_definitions=definitions, signals=signals)

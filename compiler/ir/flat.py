@@ -88,9 +88,11 @@ class FlatModel:
     experiment: ir.Experiment = field(default_factory=ir.Experiment)
     sources: tuple[str, ...] = ()
     multibody: MultibodyIR | None = None
-    """Every component's multibody section, merged under prefixed names (features/multibody/phase.py)."""
+    """Every component's multibody section under prefixed names, merged; the multibody
+    phase (features/multibody/phase.py) turns it into equations and linear systems."""
     linear_systems: list[LinearSystem] = field(default_factory=list)
-    """Derivatives determined by numerically solved linear systems (from features/multibody/phase.py)."""
+    """Derivatives determined by numerically solved linear systems (from the multibody
+    phase)."""
     discrete: list[FlatClock] = field(default_factory=list)
     """Every discrete block of every component (phases.structure.discrete schedules them)."""
 
