@@ -1,5 +1,7 @@
-"""No import cycle between dynco modules, counting every import statement in a file:
-top-level, inside functions and under `if TYPE_CHECKING:` alike."""
+"""The import graph of dynco keeps the pipeline's shape (docs/architecture.md): no cycle,
+counting every import statement in a file (top-level, inside functions and under
+`if TYPE_CHECKING:` alike); phases import the IR, never each other; the IR packages
+import nothing but other IR; only the pipeline chains phases."""
 from __future__ import annotations
 
 import ast
@@ -62,3 +64,42 @@ def test_the_graph_sees_every_module():
 def test_no_import_cycle():
     cycles = [" -> ".join(c + c[:1]) for c in nx.simple_cycles(import_graph())]
     assert not cycles, "import cycles:\n" + "\n".join(sorted(cycles))
+
+
+IR_PACKAGES = ("dynco.compiler.ir", "dynco.dsl.ir")
+IR_HELPERS = {"dynco.dsl.source", "dynco.dsl.resolve", "dynco.dsl.expr"}
+"""What an IR type may use besides other IR: locations, resolutions, symbol names."""
+
+
+def _phase(module: str) -> str | None:
+    """The phase a module belongs to (a phase may be a package), or None."""
+    parts = module.split(".")
+    if parts[:3] == ["dynco", "compiler", "phases"] and len(parts) > 3:
+        return parts[3]
+    if parts[:2] == ["dynco", "features"] and parts[3:4] == ["phase"]:
+        return f"features.{parts[2]}"
+    return None
+
+
+def _is_ir(module: str) -> bool:
+    return module.startswith(IR_PACKAGES) or module.endswith(".ir") and \
+        module.startswith("dynco.features.")
+
+
+def test_phases_import_the_ir_never_each_other():
+    crossing = [f"{a} -> {b}" for a, b in import_graph().edges
+                if _phase(a) and _phase(b) and _phase(a) != _phase(b)]
+    assert not crossing, "phases importing other phases:\n" + "\n".join(crossing)
+
+
+def test_the_ir_packages_import_only_ir():
+    outside = [f"{a} -> {b}" for a, b in import_graph().edges
+               if _is_ir(a) and not _is_ir(b) and b not in IR_HELPERS]
+    assert not outside, "IR modules importing stages:\n" + "\n".join(outside)
+
+
+def test_only_the_pipeline_chains_phases():
+    graph = import_graph()
+    chaining = {module for module in graph if module != "dynco.compiler.pipeline" and
+                len({_phase(t) for t in graph.successors(module)} - {None, _phase(module)}) > 1}
+    assert not chaining, f"modules importing several phases: {sorted(chaining)}"
