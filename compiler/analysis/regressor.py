@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from dynco.compiler.analysis.system import ClosedLoop, resolve_parameter
+from dynco.compiler.analysis.system import ClosedLoop, model_file, resolve_parameter
 from dynco.compiler.ir.flat import FlatEquation
 from dynco.dsl.expr import der, symbol
 
@@ -27,8 +27,11 @@ class RegressorRow:
 
 def regressor(loop: ClosedLoop, unknown: list[str] | None = None) -> list[RegressorRow]:
     """Y phi for every equation that involves an unknown parameter."""
-    names = [resolve_parameter(loop.ode, n, free_only=True) for n in unknown] if unknown else \
-        [p.name for p in loop.ode.parameters if p.free and not p.is_input]
+    if unknown:
+        file = model_file(loop.model)
+        names = [resolve_parameter(loop.ode, n, file, free_only=True) for n in unknown]
+    else:
+        names = [p.name for p in loop.ode.parameters if p.free and not p.is_input]
     unknowns = {symbol(n) for n in names}
     primes = _derivative_names(loop)
     rows = []

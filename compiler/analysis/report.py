@@ -34,7 +34,7 @@ def _symbolic(matrix: sympy.Matrix) -> list[list[str]]:
 def to_json(report: AnalysisReport) -> dict:
     loop = report.loop
     data: dict = {"schema": SCHEMA, "model": loop.ode.name,
-                  "file": loop.ode.sources[0] if loop.ode.sources else None,
+                  "file": loop.model.sources[0] if loop.model.sources else None,
                   "parameters": {s.name: loop.values[s] for s in loop.parameters},
                   "inputs": {s.name: loop.values[s] for s in loop.inputs}}
     if report.equilibrium is not None:

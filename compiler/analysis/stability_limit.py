@@ -18,7 +18,7 @@ import sympy
 
 from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
 from dynco.compiler.analysis.linearise import jacobians
-from dynco.compiler.analysis.system import ClosedLoop, exact, resolve_parameter
+from dynco.compiler.analysis.system import ClosedLoop, exact, model_file, resolve_parameter
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.source import DyncoError
 
@@ -57,7 +57,7 @@ class StabilityLimit:
 
 def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str) -> StabilityLimit:
     """Where the loop linearised at `equilibrium` is stable, as `name` varies."""
-    flat_name = resolve_parameter(loop.ode, name, free_only=True)
+    flat_name = resolve_parameter(loop.ode, name, model_file(loop.model), free_only=True)
     parameter = symbol(flat_name)
     nominal = loop.values[parameter]
     general = jacobians(loop)["A"]

@@ -67,7 +67,8 @@ def closed_loop(products: Products, overrides: dict[str, float] | None = None) -
     free = [p for p in ode.parameters if p.free]
     values = {symbol(p.name): float(p.value) for p in free}
     for name, value in (overrides or {}).items():
-        values[symbol(resolve_parameter(ode, name, free_only=True))] = float(value)
+        values[symbol(resolve_parameter(ode, name, model_file(products.model),
+                                        free_only=True))] = float(value)
     loop = ClosedLoop(
         ode=ode, model=products.model, equations=products.flat.equations,
         states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
@@ -107,8 +108,15 @@ def _solved(system: LinearSystem, signals: dict[sympy.Symbol, sympy.Expr]
     return {derivative_symbol(s): sympy.cancel(v) for s, v in zip(system.states, solution)}
 
 
-def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str:
-    """The flattened name `name` means: itself, or the one parameter it ends (`P` -> `ctrl.P`)."""
+def model_file(model: ModelIR) -> SourceLoc:
+    """Where errors about names given on the command line point: the model file."""
+    return SourceLoc(model.sources[0]) if model.sources else model.loc
+
+
+def resolve_parameter(ode: OdeSystem, name: str, loc: SourceLoc, free_only: bool = False
+                      ) -> str:
+    """The flattened name `name` means: itself, or the one parameter it ends (`P` -> `ctrl.P`);
+    errors point at `loc`."""
     candidates = [p for p in ode.parameters if p.free or not free_only]
     names = [p.name for p in candidates]
     if name in names:
@@ -116,7 +124,6 @@ def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str
     matches = [n for n in names if n.rsplit(".", 1)[-1] == name]
     if len(matches) == 1:
         return matches[0]
-    loc = SourceLoc(ode.sources[0]) if ode.sources else ode.loc
     if matches:
         raise DyncoError(f"parameter name {name!r} is ambiguous: {', '.join(matches)}", loc,
                          "use the flattened name")

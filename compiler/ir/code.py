@@ -72,7 +72,6 @@ class DerivedModel:
     """Slots are column-major indices row + n*col of the structurally nonzero entries."""
     columns: CodeBlock
     experiment: ir.Experiment
-    sources: tuple[str, ...]
     program: Program | None = None
     """Set when linear systems are solved numerically: rhs and columns then read the
     program's values, and there is no analytic Jacobian (the solver differences)."""

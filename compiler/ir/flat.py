@@ -86,7 +86,6 @@ class FlatModel:
     outputs: dict[str, FlatOutput] = field(default_factory=dict)
     equations: list[FlatEquation] = field(default_factory=list)
     experiment: ir.Experiment = field(default_factory=ir.Experiment)
-    sources: tuple[str, ...] = ()
     multibody: MultibodyIR | None = None
     """Every component's multibody section under prefixed names, merged; the multibody
     phase (features/multibody/phase.py) turns it into equations and linear systems."""

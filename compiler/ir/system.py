@@ -60,7 +60,6 @@ class OdeSystem:
     """The algebraic variables, assigned or solved (not the aliases of component inputs
     and outputs)."""
     experiment: ir.Experiment
-    sources: tuple[str, ...]
     discrete: DiscreteSchedule | None = None
     """The sampled blocks; their states are known symbols here, like parameters."""
 

@@ -30,7 +30,7 @@ def derive(ode: OdeSystem) -> DerivedModel:
         dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
         rhs=rhs, jacobian=jacobian, columns=column_block,
-        experiment=ode.experiment, sources=ode.sources, program=program,
+        experiment=ode.experiment, program=program,
         **_discrete_blocks(ode, program, values))
 
 

@@ -17,8 +17,7 @@ from dynco.features.multibody.ir import MultibodyIR
 
 def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
-    flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment,
-                     sources=model.sources)
+    flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
