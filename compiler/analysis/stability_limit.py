@@ -60,16 +60,96 @@ def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str) -> St
     flat_name = resolve_parameter(loop.ode, name, free_only=True)
     parameter = symbol(flat_name)
     nominal = loop.values[parameter]
-    general = jacobians(loop)["A"]
+    general = jacobians(frozen_switching(loop, equilibrium))["A"]
     if general.shape[0] == 0:
         raise DyncoError("the model has no states, so no stability limit", loop.ode.loc)
     moving = equilibrium.exact is None and general.free_symbols & (
-        set(loop.states) | set(loop.inputs) | {TIME})
+        set(loop.states) | set(loop.inputs) | {TIME}) and \
+        not _stays_an_equilibrium(loop, equilibrium, parameter)
     if not moving and general.shape[0] <= MAX_ROUTH_ORDER:
         result = _routh(loop, equilibrium, general, parameter, nominal)
         if result is not None:
             return result
     return _search(loop, equilibrium, parameter, nominal, moving)
+
+
+_SWITCHING = (sympy.Min, sympy.Max, sympy.Piecewise, sympy.Abs, sympy.sign)
+_SAME_POINT = 1e-6
+"""Relative distance below which two operating points count as one (Newton stops at a
+scaled residual of 1e-10, so the same point found twice differs in about the 9th digit)."""
+_INSIDE = 1e-6
+"""How far inside its branch, relative to the sizes compared, an operating point must be
+for a saturation (min, max, if_else, abs) to count as inactive near it."""
+
+
+def frozen_switching(loop: ClosedLoop, equilibrium: Equilibrium) -> ClosedLoop:
+    """`loop` with every switching term replaced by the branch active at `equilibrium`,
+    where the point is clearly inside it: the linearisation there is exact, and its
+    characteristic polynomial rational, so Routh-Hurwitz applies."""
+    point = {s: sympy.Float(v, 17) for s, v in equilibrium.substitution(loop).items()}
+
+    def active(expr: sympy.Expr) -> sympy.Expr:
+        branch = _active_branch(expr, point)
+        return expr if branch is None else branch
+
+    rhs = [f.replace(lambda e: isinstance(e, _SWITCHING), active) for f in loop.rhs]
+    return dataclasses.replace(loop, rhs=rhs)
+
+
+def _active_branch(expr: sympy.Expr, point: dict) -> sympy.Expr | None:
+    """The argument of min/max/abs/sign or the branch of if_else that holds near `point`,
+    or None on (or too near) a switching point."""
+    def at(e: sympy.Expr) -> float:
+        return float(e.xreplace(point))
+    try:
+        if isinstance(expr, (sympy.Min, sympy.Max)):
+            values = [at(arg) for arg in expr.args]
+            order = sorted(range(len(values)), key=values.__getitem__,
+                           reverse=isinstance(expr, sympy.Max))
+            first, second = values[order[0]], values[order[1]]
+            clear = abs(first - second) > _INSIDE * max(abs(first), abs(second), 1e-300)
+            return expr.args[order[0]] if clear else None
+        if isinstance(expr, (sympy.Abs, sympy.sign)):
+            value = at(expr.args[0])
+            if value == 0:
+                return None
+            sign = 1 if value > 0 else -1
+            return sign * expr.args[0] if isinstance(expr, sympy.Abs) else sympy.Integer(sign)
+        for value, condition in expr.args:
+            if condition is sympy.true or bool(condition.xreplace(point)):
+                return value if _clear_condition(condition, point) else None
+    except (TypeError, ValueError):
+        return None
+    return None
+
+
+def _clear_condition(condition, point: dict) -> bool:
+    """Every comparison in `condition` holds or fails with a margin at `point`."""
+    for relation in condition.atoms(sympy.core.relational.Relational):
+        left, right = (float(side.xreplace(point)) for side in relation.args)
+        if abs(left - right) <= _INSIDE * max(abs(left), abs(right), 1e-300):
+            return False
+    return True
+
+
+def _stays_an_equilibrium(loop: ClosedLoop, equilibrium: Equilibrium,
+                          parameter: sympy.Symbol) -> bool:
+    """Whether the operating point stays where it is as `parameter` changes (a controller's
+    gain with the set point reached): then A can be taken there, whatever the value."""
+    nominal = loop.values[parameter] or 1.0
+    scale = np.array([max(s.nominal, abs(v)) for s, v in
+                      zip(loop.ode.states, equilibrium.states)])
+    for factor in (0.5, 2.0):
+        values = dict(equilibrium.values)
+        values[parameter] = nominal * factor
+        moved = dataclasses.replace(loop, values=values)
+        try:
+            states = find_equilibrium(moved, equilibrium.name, equilibrium.time).states
+        except DyncoError:
+            return False
+        if np.any(np.abs(np.subtract(states, equilibrium.states)) > _SAME_POINT * scale):
+            return False
+    return True
 
 
 def _matrix_at(loop: ClosedLoop, equilibrium: Equilibrium, general: sympy.Matrix,
