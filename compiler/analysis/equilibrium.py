@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import sympy
@@ -79,6 +80,11 @@ def _is_identically_equilibrium(loop: ClosedLoop, guess: list[sympy.Expr],
                                 held: dict[sympy.Symbol, float], time: float,
                                 values: dict[sympy.Symbol, float]) -> bool:
     """Whether f vanishes at the guess for all parameter values (inputs and time as held)."""
+    held_values = _compiled(loop)
+    numeric = held_values.f([float(_at(values, g)) for g in guess],
+                            [values[s] for s in held_values.values] + [time])
+    if any(v != 0 for v in np.atleast_1d(np.asarray(numeric, dtype=float))):
+        return False  # cheap, and the usual answer: the exact test below is slow
     point = dict(zip(loop.states, guess))
     point.update({s: sympy.Rational(repr(v)) for s, v in held.items()})
     point[TIME] = sympy.Rational(repr(time))
@@ -90,17 +96,54 @@ def _is_identically_equilibrium(loop: ClosedLoop, guess: list[sympy.Expr],
 
 def _newton(loop: ClosedLoop, values: dict[sympy.Symbol, float], time: float,
             guess: list[float], point_name: str | None) -> tuple[list[float], int, float]:
-    fixed = {s: sympy.Float(v, 17) for s, v in values.items()}
-    fixed[TIME] = sympy.Float(time, 17)
-    rhs = sympy.Matrix([f.xreplace(fixed) for f in loop.rhs])
-    args = sympy.symbols(f"x0:{len(loop.states)}")
-    rename = dict(zip(loop.states, args))
-    f = sympy.lambdify([args], list(rhs.xreplace(rename)), "numpy")
-    jac = sympy.lambdify([args], rhs.jacobian(loop.states).xreplace(rename).tolist(), "numpy")
+    held = _compiled(loop)
+    point = [values[s] for s in held.values] + [time]
     nominal = np.array([s.nominal for s in loop.ode.states], dtype=float)
     x = np.array(guess, dtype=float)
     with np.errstate(over="ignore", invalid="ignore"):
-        return _iterate(loop, f, jac, x, nominal, point_name)
+        return _iterate(loop, lambda x: held.f(x, point), lambda x: held.jac(x, point), x,
+                        nominal, point_name)
+
+
+@dataclass
+class _Compiled:
+    rhs: list[sympy.Expr]
+    """Kept so that its id, the cache key, is not reused while the entry lives."""
+    values: list[sympy.Symbol]
+    f: Callable
+    jac: Callable
+    divisor_of: list[tuple[int, sympy.Expr]]
+    """(row of f, divisor) for every division in f."""
+    divisors: Callable
+
+
+_COMPILED: dict[int, _Compiled] = {}
+_COMPILED_KEPT = 8
+
+
+def _compiled(loop: ClosedLoop) -> _Compiled:
+    """f and df/dx of the loop as numpy functions of (states, values + time), compiled once
+    per right-hand side: a stability search solves for equilibria at hundreds of values."""
+    entry = _COMPILED.get(id(loop.rhs))
+    if entry is not None and entry.rhs is loop.rhs:
+        return entry
+    names = list(loop.values)
+    states = sympy.symbols(f"x0:{len(loop.states)}")
+    others = sympy.symbols(f"a0:{len(names) + 1}")
+    rename = {**dict(zip(loop.states, states)), **dict(zip([*names, TIME], others))}
+    rhs = sympy.Matrix(loop.rhs)
+    divisor_of = [(k, d) for k, f in enumerate(loop.rhs) for d in _divisors(f)]
+
+    def vector(exprs: list[sympy.Expr]) -> Callable:
+        return sympy.lambdify([states, others], [e.xreplace(rename) for e in exprs], "numpy")
+    jacobian = rhs.jacobian(loop.states).xreplace(rename).tolist()
+    entry = _Compiled(loop.rhs, names, vector(list(rhs)),
+                      sympy.lambdify([states, others], jacobian, "numpy"), divisor_of,
+                      vector([d for _, d in divisor_of]))
+    if len(_COMPILED) >= _COMPILED_KEPT:
+        _COMPILED.pop(next(iter(_COMPILED)))
+    _COMPILED[id(loop.rhs)] = entry
+    return entry
 
 
 def _iterate(loop: ClosedLoop, f, jac, x: np.ndarray, nominal: np.ndarray,
@@ -177,27 +220,23 @@ def _refuse_singular_point(loop: ClosedLoop, found: Equilibrium, guess: list[flo
                            point_name: str | None) -> None:
     """Newton may converge onto a singularity (a magnet's gap and current both at zero):
     there the linearisation is meaningless, so say so instead of printing it."""
-    at_point = found.substitution(loop)
-    at_start = dict(at_point) | dict(zip(loop.states, guess))
-    for k, rhs in enumerate(loop.rhs):
-        for divisor in _divisors(rhs):
-            here, there = _value(divisor, at_point), _value(divisor, at_start)
-            if abs(here) <= SINGULAR * max(abs(there), np.finfo(float).tiny):
-                state = loop.ode.states[k]
-                raise DyncoError(
-                    f"the operating point found from {_source(point_name)} is singular: "
-                    f"der({state.name}) divides by {sympy.sstr(divisor)}, which is {here:.3g} "
-                    f"there ({there:.3g} at the start); its linearisation would not be "
-                    "trustworthy", _point_loc(loop, point_name, state), _point_hint(loop))
+    held = _compiled(loop)
+    values = [found.values[s] for s in held.values] + [found.time]
+    here = np.atleast_1d(np.asarray(held.divisors(found.states, values), dtype=float))
+    there = np.atleast_1d(np.asarray(held.divisors(guess, values), dtype=float))
+    for (k, divisor), at_point, at_start in zip(held.divisor_of, here, there):
+        if abs(at_point) <= SINGULAR * max(abs(at_start), np.finfo(float).tiny):
+            state = loop.ode.states[k]
+            raise DyncoError(
+                f"the operating point found from {_source(point_name)} is singular: "
+                f"der({state.name}) divides by {sympy.sstr(divisor)}, which is "
+                f"{at_point:.3g} there ({at_start:.3g} at the start); its linearisation would "
+                "not be trustworthy", _point_loc(loop, point_name, state), _point_hint(loop))
 
 
 def _source(point_name: str | None) -> str:
     return f"operating point {point_name!r}" if point_name else "the start values"
 
 
-def _divisors(expr: sympy.Expr) -> set[sympy.Expr]:
-    return {p.base for p in expr.atoms(sympy.Pow) if p.exp.is_negative}
-
-
-def _value(expr: sympy.Expr, point: dict) -> float:
-    return float(expr.xreplace({s: sympy.Float(v, 17) for s, v in point.items()}))
+def _divisors(expr: sympy.Expr) -> list[sympy.Expr]:
+    return sorted({p.base for p in expr.atoms(sympy.Pow) if p.exp.is_negative}, key=str)
