@@ -28,9 +28,9 @@ LENGTH, MASS, INERTIA, CALLS = 0.5, 1.0, 0.02, 200_000
 HARNESS = r"""#define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <time.h>
-#include "dynco_model.h"
+#include "dy_model.h"
 int main(void) {
-    const dy_model *m = dynco_main_model();
+    const dy_model *m = dy_main_model();
     double x[64], p[64], f[64], sink = 0.0;
     struct timespec a, b;
     long i, calls = %(calls)d;

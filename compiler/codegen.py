@@ -12,7 +12,7 @@ from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler.derive_program import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
-RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c", "dy_linalg.c")
+RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_csv.c", "dy_linalg.c")
 
 
 @dataclass

@@ -1,9 +1,9 @@
 /* hydraulic_p_model.c - the hydraulic P position loop as a dy_model
  * descriptor, written by hand the way dynco's code generator emits it.
- * Link with runtime_c/cvode_main.c and runtime_c/csv_writer.c; compare with
+ * Link with runtime_c/dy_cvode_main.c and runtime_c/dy_csv.c; compare with
  * the standalone hydraulic_p.c.
  */
-#include "dynco_model.h"
+#include "dy_model.h"
 
 enum { Y, V, PD };
 enum { M, B, A, VOL, BETA, KC, KQ, P, CH };
@@ -76,7 +76,7 @@ static const dy_model model = {
     .dependent_params = dependent_params, .start = start, .rhs = rhs, .jac = jac,
     .columns = columns, .state_nominal = state_nominal, .n_outputs = 3};
 
-const dy_model *dynco_main_model(void)
+const dy_model *dy_main_model(void)
 {
     return &model;
 }

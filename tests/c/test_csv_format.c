@@ -1,6 +1,6 @@
 /* dy_format_double against printf over special, random and typical values.
  * usage: test_csv_format [N] [speed]  (speed: also time both formatters) */
-#include "csv_writer.h"
+#include "dy_csv.h"
 #include <float.h>
 #include <math.h>
 #include <stdint.h>

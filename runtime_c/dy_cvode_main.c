@@ -1,5 +1,5 @@
-/* cvode_main.c - the simulation executable's main for an ODE model: takes the
- * dy_model from dynco_main_model(), integrates it with CVODE and writes CSV.
+/* dy_cvode_main.c - the simulation executable's main for an ODE model: takes the
+ * dy_model from dy_main_model(), integrates it with CVODE and writes CSV.
  *
  * Exit status: 0 success, 1 I/O or out of memory, 2 bad command line,
  * 3 the simulation failed (every row computed before it is written).
@@ -20,8 +20,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "csv_writer.h"
-#include "dynco_model.h"
+#include "dy_csv.h"
+#include "dy_model.h"
 
 #if !defined(SUNDIALS_DOUBLE_PRECISION)
 #error "dynco models use double: SUNDIALS must be built in double precision"
@@ -814,9 +814,9 @@ static int check_output_grid(options *o)
 
 int main(int argc, char **argv)
 {
-    const dy_model *m = dynco_main_model();
+    const dy_model *m = dy_main_model();
     options o;
-    /* discrete states live after the parameters (dynco_model.h) */
+    /* discrete states live after the parameters (dy_model.h) */
     double *p = malloc(((size_t)m->n_params + (size_t)m->n_discrete + 1) * sizeof *p);
     FILE *out = stdout;
     int status;

@@ -1,11 +1,11 @@
-/* dynco_model.h - the contract between a generated <m>_model.c and the
+/* dy_model.h - the contract between a generated <m>_model.c and the
  * hand-written simulation drivers in runtime_c/.
  *
  * A generated model file fills one dy_model descriptor and exposes it through
- * dynco_main_model(). Every function takes caller-owned arrays; none allocates.
+ * dy_main_model(). Every function takes caller-owned arrays; none allocates.
  */
-#ifndef DYNCO_MODEL_H
-#define DYNCO_MODEL_H
+#ifndef DY_MODEL_H
+#define DY_MODEL_H
 
 #ifdef __cplusplus
 extern "C" {
@@ -71,10 +71,10 @@ typedef struct dy_model {
 } dy_model;
 
 /* Defined by the generated <m>_model.c. */
-const dy_model *dynco_main_model(void);
+const dy_model *dy_main_model(void);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* DYNCO_MODEL_H */
+#endif /* DY_MODEL_H */

@@ -1,4 +1,4 @@
-/* csv_writer.h - buffered CSV output with a fast, correctly rounded double
+/* dy_csv.h - buffered CSV output with a fast, correctly rounded double
  * formatter for the simulation drivers.
  *
  * The formatter prints exactly what printf prints for "%.*g" (DY_CSV_GENERAL,
@@ -6,8 +6,8 @@
  * in the C locale, but several times faster: formatting rows with printf was
  * up to half of a small simulation's run time.
  */
-#ifndef DYNCO_CSV_WRITER_H
-#define DYNCO_CSV_WRITER_H
+#ifndef DY_CSV_H
+#define DY_CSV_H
 
 #include <stddef.h>
 #include <stdio.h>
@@ -65,4 +65,4 @@ int dy_csv_close(dy_csv *w);
 }
 #endif
 
-#endif /* DYNCO_CSV_WRITER_H */
+#endif /* DY_CSV_H */

@@ -1,4 +1,4 @@
-/* csv_writer.c - see csv_writer.h.
+/* dy_csv.c - see dy_csv.h.
  *
  * Formatting method: |v| is scaled by 10^k so that it lands in
  * [10^(digits-1), 10^digits), in double-double arithmetic (about 100 bits),
@@ -9,7 +9,7 @@
  * inf, nan and magnitudes outside [1e-280, 1e280) go to snprintf. Output is
  * therefore identical to printf's.
  */
-#include "csv_writer.h"
+#include "dy_csv.h"
 
 #include <errno.h>
 #include <float.h>
