@@ -71,7 +71,7 @@ def time_dynco(n: int, work: Path) -> dict[str, float]:
         (work / name).write_text(text)
     (work / "harness.c").write_text(HARNESS % {"calls": CALLS})
     rt = runtime_dir()
-    sources = [work / f"{code.stem}_model.c", rt / "dy_linalg.c", work / "harness.c"]
+    sources = [work / f"{code.stem}_model.c", work / "harness.c"]
     subprocess.run(["cc", *C_FLAGS, f"-I{rt}", "-o", str(work / "bench"), *map(str, sources),
                     "-lm"], check=True)
     compiled_at = time.perf_counter()

@@ -12,7 +12,7 @@ from dynco.compiler.derive import CodeBlock, DerivedModel
 from dynco.compiler.derive_program import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
-RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_csv.c", "dy_linalg.c")
+RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_csv.c")
 
 
 @dataclass
@@ -113,12 +113,7 @@ def _program(printer: _Printer, program: Program) -> dict:
     steps = []
     for step in program.steps:
         if isinstance(step, SolveStep):
-            n = step.system.size
-            printed = _block(printer, step.entries)
-            printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]",
-                                   expr) for slot, expr in printed["results"]]
-            steps.append({**printed, "n": n, "solution": step.solution,
-                          "solver": "dy_cholesky_solve" if step.cholesky else "dy_lu_solve"})
+            steps.append(solve_step(printer, step))
         else:
             statements = [(f"v[{target}]" if isinstance(target, int)
                            else f"const double {printer.doprint(target)}", printer.doprint(expr))
@@ -127,6 +122,16 @@ def _program(printer: _Printer, program: Program) -> dict:
                           **_uses(" ".join(e for _, e in statements))})
     return {"n_values": program.n_values, "steps": steps,
             **{flag: any(s[flag] for s in steps) for flag in ("uses_t", "uses_x", "uses_p")}}
+
+
+def solve_step(printer: _Printer, step: SolveStep) -> dict:
+    """The entries of A and b printed into dy_A and dy_b, and the dy_dense.h solver."""
+    n = step.system.size
+    printed = _block(printer, step.entries)
+    printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]", expr)
+                          for slot, expr in printed["results"]]
+    return {**printed, "n": n, "solution": step.solution,
+            "solver": "dy_dense_cholesky_solve" if step.cholesky else "dy_dense_lu_solve"}
 
 
 def _block(printer: _Printer, block: CodeBlock) -> dict:

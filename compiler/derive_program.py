@@ -18,9 +18,9 @@ from dynco.compiler.structure import OdeSystem, derivative_symbol
 
 @dataclass
 class SolveStep:
-    """Fill A (row-major, zeroed first) and b from `entries`, solve, store the solution.
+    """Fill A (column-major, zeroed first) and b from `entries`, solve, store the solution.
 
-    Slots of `entries`: row * n + col for A, n * n + i for b[i].
+    Slots of `entries`: row + n * col for A, n * n + i for b[i].
     """
 
     system: LinearSystem
@@ -73,7 +73,7 @@ def build_program(ode: OdeSystem) -> Program:
 
 def _solve_step(system: LinearSystem, slots: dict[sympy.Symbol, int]) -> SolveStep:
     n = system.size
-    entries = [(row * n + col, e) for (row, col), e in sorted(system.matrix.items())]
+    entries = [(row + n * col, e) for (row, col), e in sorted(system.matrix.items())]
     entries += [(n * n + i, e) for i, e in enumerate(system.rhs)]
     solution = []
     for state in system.states:

@@ -2,8 +2,8 @@
 
 The generated `<m>.c/.h` hold only the model functions (right-hand side, Jacobian,
 outputs) and the `<m>_initialize / <m>_step / <m>_terminate` entry points; the
-integration methods and the LU solve are the hand-written runtime_c/dy_embedded.h,
-compiled into `<m>.c` in the model's precision.
+integration methods and the dense solves are the hand-written runtime_c/dy_embedded.h and
+dy_dense.h, compiled into `<m>.c` in the model's precision.
 """
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 
-RUNTIME_HEADERS = ("dy_embedded.h",)
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h")
 
 
 @dataclass(frozen=True)
@@ -183,7 +183,6 @@ class _Generator:
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
-        headers = RUNTIME_HEADERS if program is None else embedded_program.RUNTIME_HEADERS
         jac = self.block(self.model.jacobian, "J[{slot}]") \
             if opts.implicit_method and program is None else None
         outputs = self.block(self.output_block(), "y->{slot}")
@@ -197,6 +196,7 @@ class _Generator:
             stem=self.stem, upper=upper, m=self.model, opts=opts, n=self.n,
             real="float" if opts.real == "float" else "double",
             fabs="fabsf" if opts.real == "float" else "fabs",
+            sqrt="sqrtf" if opts.real == "float" else "sqrt",
             dt=self.printer._number(float(opts.dt)), dt_value=float(opts.dt),
             params=self.params, inputs=self.inputs, output_names=self.output_names,
             c_identifier=c_identifier, c_string=lambda text: '"' + text + '"',
@@ -205,12 +205,11 @@ class _Generator:
             inputs_use_p=any("p[" in value for _, value in input_defaults),
             dependent=dependent, rhs=rhs, jac=jac, outputs=outputs, start=start,
             implicit=self.implicit, work_size=self.work_size(),
-            pivot_size=self.pivot_size(),
             output_format="%.9g" if opts.real == "float" else "%.17g",
             default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
             discrete=self._discrete_context(),
             program=program, fd=self._fd_context() if program is not None else None,
-            runtime_headers=" ".join(headers),
+            runtime_headers=" ".join(RUNTIME_HEADERS),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -228,8 +227,7 @@ class _Generator:
                                           context["discrete"]["update_block"]["operations"]))
         return EmbeddedCode(self.stem, files, functions, self.method_operations(),
                             input_names=[p.name for p in self.inputs],
-                            output_names=list(self.output_names),
-                            runtime=headers)
+                            output_names=list(self.output_names))
 
     def _program_context(self) -> dict | None:
         if self.model.program is None:
@@ -285,11 +283,6 @@ class _Generator:
                  "linearly-implicit-euler": n * n + m * m + n + m}
         return max(1, sizes[self.options.method])
 
-    def pivot_size(self) -> int:
-        if self.options.method == "implicit-euler":
-            return max(1, self.n)
-        return max(1, len(self.implicit))
-
     def rhs_calls(self) -> int:
         return {"euler": 1, "rk4": 4, "implicit-euler": self.options.newton_iterations,
                 "linearly-implicit-euler": 1}[self.options.method]
@@ -307,27 +300,18 @@ class _Generator:
         elif method == "rk4":
             ops.update({"add": 7 * n + 3, "mul": 5 * n, "div": n + 1})
         elif method == "implicit-euler":
-            per_iteration = _iteration_matrix_ops(n) + _lu_ops(n, fabs)
+            per_iteration = _iteration_matrix_ops(n) + embedded_program.lu_ops(n, fabs)
             per_iteration.update({"add": 3 * n, "mul": n})
             ops.update(scaled(per_iteration, self.options.newton_iterations))
             ops.update({"add": 1})
         else:
-            ops.update(_iteration_matrix_ops(m) + _lu_ops(m, fabs))
+            ops.update(_iteration_matrix_ops(m) + embedded_program.lu_ops(m, fabs))
             ops.update({"mul": m + n, "add": n})
         return +ops
 
 
 def _iteration_matrix_ops(m: int) -> Counter:
     return Counter({"mul": m * m, "add": m * m})
-
-
-def _lu_ops(m: int, fabs: str) -> Counter:
-    """Factorisation with partial pivoting, then one forward and back substitution."""
-    triangle = m * (m - 1) // 2
-    elimination = (m - 1) * m * (2 * m - 1) // 6
-    return Counter({"div": triangle + m, "mul": elimination + 2 * triangle,
-                    "add": elimination + 2 * triangle, fabs: 2 * triangle,
-                    "compare": triangle})
 
 
 def _offsets(sizes: list[int]) -> list[int]:

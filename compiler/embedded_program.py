@@ -2,7 +2,7 @@
 
 The generated `evaluate()` is the simulation target's straight-line program
 (compiler.derive_program) in the loop's precision, with the dense solves of
-runtime_c/dy_embedded_program.h; rhs and outputs call it. Such models have no analytic
+runtime_c/dy_dense.h; rhs and outputs call it. Such models have no analytic
 Jacobian, so the implicit methods get forward differences in the columns they read.
 """
 from __future__ import annotations
@@ -12,12 +12,12 @@ from collections import Counter
 
 import sympy
 
+from dynco.compiler.codegen import solve_step
 from dynco.compiler.derive import DerivedModel
 from dynco.compiler.derive_program import Program, SolveStep
 from dynco.compiler.opcount import count_operations, scaled
 from dynco.dsl.expr import symbol
 
-RUNTIME_HEADERS = ("dy_embedded.h", "dy_embedded_program.h", "dy_dense_solve.h")
 # sqrt of the precision's machine epsilon: the usual forward-difference increment
 FD_EPSILON = {"double": "1.4901161193847656e-08", "float": "3.4526698e-04f"}
 
@@ -26,7 +26,7 @@ def program_context(printer, program: Program, real: str) -> dict:
     """The printed steps of `program` (real: the C type), the arguments they read and
     their operation count."""
     suffix = "f" if real == "float" else ""
-    steps = [_solve_step(printer, step) if isinstance(step, SolveStep)
+    steps = [solve_step(printer, step) if isinstance(step, SolveStep)
              else _assign_step(printer, step, real) for step in program.steps]
     expressions = [expr for step in steps for _, expr in step["temps"] + step["results"]]
     text = " ".join(expressions)
@@ -39,16 +39,6 @@ def program_context(printer, program: Program, real: str) -> dict:
     return {"n_values": program.n_values, "steps": steps, "operations": operations,
             "uses_t": re.search(r"(?<![\w>.])t\b", text) is not None, "uses_x": "x[" in text,
             "uses_p": "p[" in text, "uses_u": "u->" in text}
-
-
-def _solve_step(printer, step: SolveStep) -> dict:
-    n = step.system.size
-    temps = [(printer.doprint(s), printer.doprint(e)) for s, e in step.entries.temporaries]
-    results = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]", printer.doprint(e))
-               for slot, e in step.entries.results]
-    solver = "dy_dense_cholesky_solve" if step.cholesky else "dy_dense_lu_solve"
-    return {"n": n, "temps": temps, "results": results, "solver": solver,
-            "solution": step.solution}
 
 
 def _assign_step(printer, step, real: str) -> dict:

@@ -1,18 +1,15 @@
-/* dy_embedded.h - fixed-step integration helpers for dynco's embedded target.
+/* dy_embedded.h - fixed-step integration methods for dynco's embedded target.
  *
- * Header-only: a generated <m>.c defines DY_REAL (float or double) and the math
- * functions DY_FABS, then includes this file, so the helpers are compiled in the
- * model's own precision. Every function works on caller-owned arrays of fixed
- * size: no heap, no stdio, no recursion. Unused helpers cost nothing (static inline).
+ * Header-only: a generated <m>.c defines DY_REAL (float or double) and DY_FABS, DY_SQRT
+ * in that precision, then includes this file, so the methods and the dense solves of
+ * dy_dense.h are compiled in the model's own precision. Every function works on
+ * caller-owned arrays of fixed size: no heap, no stdio, no recursion. Unused helpers cost
+ * nothing (static inline).
  */
 #ifndef DY_EMBEDDED_H
 #define DY_EMBEDDED_H
 
-#ifndef DY_REAL
-#error "define DY_REAL (float or double) and DY_FABS before including dy_embedded.h"
-#endif
-
-typedef DY_REAL dy_real;
+#include "dy_dense.h"
 
 /* xdot = f(t, x); `context` carries the model's parameters and inputs. */
 typedef void (*dy_rhs_fn)(const void *context, dy_real t, const dy_real *x, dy_real *xdot);
@@ -31,50 +28,6 @@ static inline void dy_zero(int n, dy_real *v)
     int i;
     for (i = 0; i < n; ++i)
         v[i] = 0;
-}
-
-/* LU factorisation with partial pivoting of the column-major n x n matrix A, in
- * place. A zero pivot is left as is: the solve then yields inf/nan, which the
- * caller sees in the state rather than in a hidden status flag. */
-static inline void dy_lu_factor(int n, dy_real *A, int *pivot)
-{
-    int i, j, k;
-    for (k = 0; k < n; ++k) {
-        int p = k;
-        for (i = k + 1; i < n; ++i)
-            if (DY_FABS(A[i + n * k]) > DY_FABS(A[p + n * k]))
-                p = i;
-        pivot[k] = p;
-        if (p != k)
-            for (j = 0; j < n; ++j) {
-                dy_real tmp = A[k + n * j];
-                A[k + n * j] = A[p + n * j];
-                A[p + n * j] = tmp;
-            }
-        for (i = k + 1; i < n; ++i) {
-            A[i + n * k] /= A[k + n * k];
-            for (j = k + 1; j < n; ++j)
-                A[i + n * j] -= A[i + n * k] * A[k + n * j];
-        }
-    }
-}
-
-/* Solve LU x = b in place (b becomes x) with the factors of dy_lu_factor. */
-static inline void dy_lu_solve(int n, const dy_real *LU, const int *pivot, dy_real *b)
-{
-    int i, j;
-    for (i = 0; i < n; ++i) {
-        dy_real tmp = b[pivot[i]];
-        b[pivot[i]] = b[i];
-        b[i] = tmp;
-        for (j = 0; j < i; ++j)
-            b[i] -= LU[i + n * j] * b[j];
-    }
-    for (i = n - 1; i >= 0; --i) {
-        for (j = i + 1; j < n; ++j)
-            b[i] -= LU[i + n * j] * b[j];
-        b[i] /= LU[i + n * i];
-    }
 }
 
 /* work: n reals */
@@ -119,11 +72,11 @@ static inline void dy_iteration_matrix(int n, int m, const int *index, dy_real h
  * from x1 = x, so that the worst-case step time is fixed. Starting from x rather
  * than an explicit predictor keeps the first iterate bounded on stiff modes (the
  * first Newton step is then the linearly implicit Euler step).
- * index: 0..n-1; work: n*n + 2 n reals; pivot: n ints. */
+ * index: 0..n-1; work: n*n + 2 n reals. */
 static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
                                           const void *context, dy_real t, dy_real h,
                                           int iterations, const int *index, dy_real *x,
-                                          dy_real *work, int *pivot)
+                                          dy_real *work)
 {
     dy_real *W = work, *x1 = work + n * n, *correction = x1 + n;
     const dy_real t1 = t + h;
@@ -137,8 +90,7 @@ static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
         f(context, t1, x1, correction);
         for (i = 0; i < n; ++i)
             correction[i] = x[i] + h * correction[i] - x1[i];
-        dy_lu_factor(n, W, pivot);
-        dy_lu_solve(n, W, pivot, correction);
+        dy_dense_lu_solve(n, W, correction);
         for (i = 0; i < n; ++i)
             x1[i] += correction[i];
     }
@@ -150,11 +102,11 @@ static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
  * explicit Euler on the others: one Jacobian, one m x m factorisation and one
  * solve per step, (I - h J_II) dx_I = h f_I(t, x), the cross terms J_IE dropped.
  * With position and velocity of a stiff subsystem both implicit this is Rill's
- * partial implicit Euler. work: n*n + m*m + n + m reals; pivot: m ints. */
+ * partial implicit Euler. work: n*n + m*m + n + m reals. */
 static inline void dy_step_linearly_implicit_euler(int n, int m, const int *implicit,
                                                    dy_rhs_fn f, dy_jac_fn jac,
                                                    const void *context, dy_real t, dy_real h,
-                                                   dy_real *x, dy_real *work, int *pivot)
+                                                   dy_real *x, dy_real *work)
 {
     dy_real *J = work, *W = work + n * n, *delta = W + m * m, *block = delta + n;
     int i;
@@ -164,14 +116,46 @@ static inline void dy_step_linearly_implicit_euler(int n, int m, const int *impl
     dy_iteration_matrix(n, m, implicit, h, J, W);
     for (i = 0; i < m; ++i)
         block[i] = h * delta[implicit[i]];
-    dy_lu_factor(m, W, pivot);
-    dy_lu_solve(m, W, pivot, block);
+    dy_dense_lu_solve(m, W, block);
     for (i = 0; i < n; ++i)
         delta[i] *= h;
     for (i = 0; i < m; ++i)
         delta[implicit[i]] = block[i];
     for (i = 0; i < n; ++i)
         x[i] += delta[i];
+}
+
+/* Forward differences of J = df/dx at (t, x) (column-major n x n) in the entries the
+ * method reads, by groups of columns that share no such row (Curtis, Powell & Reid):
+ * group k perturbs columns[column_start[k] .. column_start[k+1]) at once and yields the
+ * entries J[entry_row[e] + n entry_column[e]], e in entry_start[k] .. entry_start[k+1].
+ * The cost is fixed, groups + 1 calls of f, so the step time stays bounded. State c
+ * moves by epsilon (|x_c| + scale_c): relative for large states, scale_c (its nominal)
+ * near zero. Scratch: f0, xp, fg, increment, n reals each. */
+static inline void dy_fd_jacobian(int n, int groups, const int *column_start, const int *columns,
+                                  const int *entry_start, const int *entry_row,
+                                  const int *entry_column, const dy_real *scale, dy_real epsilon,
+                                  dy_rhs_fn f, const void *context, dy_real t, const dy_real *x,
+                                  dy_real *J, dy_real *f0, dy_real *xp, dy_real *fg,
+                                  dy_real *increment)
+{
+    int i, k, e;
+    f(context, t, x, f0);
+    for (i = 0; i < n; ++i)
+        xp[i] = x[i];
+    for (k = 0; k < groups; ++k) {
+        for (i = column_start[k]; i < column_start[k + 1]; ++i) {
+            const int c = columns[i];
+            increment[c] = epsilon * (DY_FABS(x[c]) + scale[c]);
+            xp[c] = x[c] + increment[c];
+        }
+        f(context, t, xp, fg);
+        for (e = entry_start[k]; e < entry_start[k + 1]; ++e)
+            J[entry_row[e] + n * entry_column[e]] =
+                (fg[entry_row[e]] - f0[entry_row[e]]) / increment[entry_column[e]];
+        for (i = column_start[k]; i < column_start[k + 1]; ++i)
+            xp[columns[i]] = x[columns[i]];
+    }
 }
 
 #endif /* DY_EMBEDDED_H */
