@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import re
+from bisect import bisect_left
 from dataclasses import dataclass
 
 import jinja2
@@ -88,6 +89,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
         program=None if model.program is None else _program(printer, model.program),
+        jacobian_pattern=None if model.program is not None else _pattern(len(model.states),
+                                                                           model.jacobian),
         discrete=None if model.discrete is None else dict(
             offset=len(model.parameters), n=len(discrete_states),
             base_period=repr(float(model.discrete.base_period)),
@@ -132,6 +135,14 @@ def solve_step(printer: _Printer, step: SolveStep) -> dict:
                           for slot, expr in printed["results"]]
     return {**printed, "n": n, "solution": step.solution,
             "solver": "dy_dense_cholesky_solve" if step.cholesky else "dy_dense_lu_solve"}
+
+
+def _pattern(n: int, jacobian: CodeBlock) -> dict[str, list[int]]:
+    """The entries the Jacobian writes (slots row + n * col) as compressed sparse columns."""
+    entries = sorted(divmod(slot, n) for slot, _ in jacobian.results)  # (col, row)
+    columns = [column for column, _ in entries]
+    return {"column_start": [bisect_left(columns, j) for j in range(n + 1)],
+            "row": [row for _, row in entries]}
 
 
 def _block(printer: _Printer, block: CodeBlock) -> dict:

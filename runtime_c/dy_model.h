@@ -1,8 +1,10 @@
 /* dy_model.h - the contract between a generated <m>_model.c and the
  * hand-written simulation drivers in runtime_c/.
  *
- * A generated model file fills one dy_model descriptor and exposes it through
- * dy_main_model(). Every function takes caller-owned arrays; none allocates.
+ * A generated model file fills one dy_model descriptor by designated initializers
+ * and exposes it through dy_main_model(): a field it leaves out is 0 or NULL, which
+ * each field's comment says how to read. Every function takes caller-owned arrays;
+ * none allocates.
  */
 #ifndef DY_MODEL_H
 #define DY_MODEL_H
@@ -37,7 +39,8 @@ typedef struct dy_model {
     /* xdot[n_states] = f(t, x, p) */
     void (*rhs)(double t, const double *x, const double *p, double *xdot);
     /* J = df/dx, dense, column-major n_states x n_states; J arrives zeroed and
-     * only the structurally nonzero entries are written */
+     * only the structurally nonzero entries (jac_row below) are written. NULL:
+     * the solver takes difference quotients */
     void (*jac)(double t, const double *x, const double *p, double *J);
     /* y[n_columns]: the CSV row after time */
     void (*columns)(double t, const double *x, const double *p, double *y);
@@ -54,8 +57,7 @@ typedef struct dy_model {
      * p[n_params .. n_params + n_discrete), so the caller allocates p with
      * n_params + n_discrete slots. Samples are at t_k = k * base_period for
      * k = 1, 2, ...; state j is updated at the ticks k that are multiples of
-     * discrete_every[j]. n_discrete 0: no samples, the rest unused (0).
-     * Generated models set these by designated initializers. */
+     * discrete_every[j]. n_discrete 0: no samples, the rest unused (0). */
     int n_discrete;
     double base_period;
     const int *discrete_every;        /* [n_discrete]                        */
@@ -68,6 +70,13 @@ typedef struct dy_model {
     /* the first n_outputs columns are the model's top-level outputs; with
      * --outputs-only the driver writes just those */
     int n_outputs;
+
+    /* The structural nonzeros of J, by compressed sparse columns: the rows of column
+     * j, ascending, are jac_row[jac_column_start[j] .. jac_column_start[j + 1]), and
+     * jac_nnz = jac_column_start[n_states]. NULL when jac is NULL. */
+    int jac_nnz;
+    const int *jac_column_start;      /* [n_states + 1]                      */
+    const int *jac_row;               /* [jac_nnz]                           */
 } dy_model;
 
 /* Defined by the generated <m>_model.c. */
