@@ -604,49 +604,6 @@ static void write_row(dy_csv *csv, const dy_model *m, const options *o, double t
     dy_csv_row(csv, t, y, written_columns(m, o));
 }
 
-/* Writes rows 1..n; row 0 is already out. Returns an exit status. */
-static int integrate(const dy_model *m, const options *o, const double *p,
-                     const double *x0, dy_csv *csv, double *y, long n)
-{
-    run_state rs;
-    solver s;
-    long i;
-    int status = 0;
-
-    memset(&rs, 0, sizeof rs);
-    rs.m = m;
-    rs.p = p;
-    rs.fault_row = -1;
-    if (solver_create(&s, m, o, &rs, x0) != 0) {
-        fprintf(stderr, "dynco: setting up CVODE failed%s%s\n",
-                rs.message[0] ? ": " : "", rs.message);
-        solver_free(&s);
-        return EXIT_IO;
-    }
-    for (i = 1; i <= n; ++i) {
-        double tout = i == n ? o->stop_time : (double)i * o->output_interval;
-        double tstart = (double)(i - 1) * o->output_interval;
-        sunrealtype t = 0.0;
-        int flag;
-        rs.fault_row = -1;
-        CVodeSetMinStep(s.cvode, MIN_STEP_ULPS * DBL_EPSILON * tstart);
-        flag = CVode(s.cvode, tout, s.x, &t, CV_NORMAL);
-        if (flag < 0) {
-            dy_csv_flush(csv);
-            report_failure(&s, &rs, flag, t, o->use_adams);
-            status = EXIT_SIMULATION;
-            break;
-        }
-        write_row(csv, m, o, tout, NV_DATA_S(s.x), p, y);
-    }
-    if (o->stats)
-        print_stats(&s);
-    solver_free(&s);
-    return status;
-}
-
-/* ---- discrete (sampled) states --------------------------------------- */
-
 /* A sample this close to an output time is taken to be at it, so that
  * k * base_period and i * output_interval meant to coincide do. */
 #define SAMPLE_COINCIDENCE 1e-9
@@ -671,18 +628,21 @@ static int advance(solver *s, run_state *rs, double *tcur, double t,
     return flag;
 }
 
-/* Like integrate(), with samples at k * base_period: CVODE integrates to
- * each sample instant exactly, the discrete update runs there, and CVODE
- * is re-initialised from the same continuous state. A row at a sample
- * instant shows the values after the update. */
-static int integrate_sampled(const dy_model *m, const options *o, double *p,
-                             const double *x0, dy_csv *csv, double *y, long n)
+/* Writes rows 1..n; row 0 is already out. Returns an exit status.
+ * Discrete states are sampled at k * base_period: CVODE integrates to each
+ * sample instant exactly, the discrete update runs there, and CVODE is
+ * re-initialised from the same continuous state, so a row at a sample instant
+ * shows the values after the update. A model without discrete states has its
+ * next sample at infinity; one without continuous states has no solver. */
+static int integrate(const dy_model *m, const options *o, double *p,
+                     const double *x0, dy_csv *csv, double *y, long n)
 {
     run_state rs;
     solver cv, *s = NULL;
     const double *x = x0;
     double tcur = 0.0;
     double tol = SAMPLE_COINCIDENCE * m->base_period;
+    double sample = m->n_discrete > 0 ? m->base_period : INFINITY;
     long i, tick = 1;
     int status = 0, flag = CV_SUCCESS;
 
@@ -702,7 +662,6 @@ static int integrate_sampled(const dy_model *m, const options *o, double *p,
     }
     for (i = 1; i <= n && status == 0; ++i) {
         double tout = i == n ? o->stop_time : (double)i * o->output_interval;
-        double sample = (double)tick * m->base_period;
         while (status == 0 && sample <= tout + tol) {
             double ts = fabs(sample - tout) <= tol ? tout : sample;
             flag = advance(s, &rs, &tcur, ts, ts);
@@ -743,17 +702,6 @@ static int integrate_sampled(const dy_model *m, const options *o, double *p,
     return status;
 }
 
-/* A model without states needs no solver: only its outputs are sampled. */
-static void sample_only(const dy_model *m, const options *o, const double *p,
-                        const double *x0, dy_csv *csv, double *y, long n)
-{
-    long i;
-    for (i = 1; i <= n; ++i) {
-        double tout = i == n ? o->stop_time : (double)i * o->output_interval;
-        write_row(csv, m, o, tout, x0, p, y);
-    }
-}
-
 static int simulate(const dy_model *m, const options *o, double *p, FILE *out)
 {
     long n = output_intervals(o->stop_time, o->output_interval);
@@ -779,12 +727,7 @@ static int simulate(const dy_model *m, const options *o, double *p, FILE *out)
     if (status == 0) {
         dy_csv_header(&csv, "time", m->column_names, written_columns(m, o));
         write_row(&csv, m, o, 0.0, x0, p, y);
-        if (m->n_discrete > 0)
-            status = integrate_sampled(m, o, p, x0, &csv, y, n);
-        else if (m->n_states > 0)
-            status = integrate(m, o, p, x0, &csv, y, n);
-        else
-            sample_only(m, o, p, x0, &csv, y, n);
+        status = integrate(m, o, p, x0, &csv, y, n);
     }
     io_error = dy_csv_close(&csv);
     if (io_error) {
