@@ -23,7 +23,7 @@ from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 
-RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h")
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h")
 
 
 @dataclass(frozen=True)
@@ -53,22 +53,41 @@ class FunctionCost:
 @dataclass
 class EmbeddedCode:
     """The model-specific files (`files`), the runtime headers they need, and the
-    operation counts of one step."""
+    operation counts of the generated functions, read from their C text."""
 
     stem: str
     files: dict[str, str]
-    functions: list[FunctionCost]
-    method_operations: Counter
-    """Arithmetic of the integration method itself (dy_embedded.h), per step."""
+    operations: dict[str, Counter]
+    """Per call: rhs, outputs, clock (the step's own time update), and where there are
+    any jacobian (analytic), evaluate (the program, without its solves), discrete_update."""
     runtime: tuple[str, ...] = RUNTIME_HEADERS
     input_names: list[str] = field(default_factory=list)
     output_names: list[str] = field(default_factory=list)
 
-    def operations_per_step(self) -> Counter:
-        total = Counter(self.method_operations)
-        for function in self.functions:
-            total.update(scaled(function.operations, function.calls_per_step))
-        return total
+    def step_costs(self, runtime: dict[str, Counter]) -> tuple[list[FunctionCost], Counter]:
+        """The functions one step calls, and the integration method's own arithmetic.
+
+        `runtime`: what the runtime's functions cost for this model's sizes, as the host
+        harness reports them from dy_costs.h (`--costs`): the step method per step
+        (calls of rhs and jac included), the program's solves per evaluate(), and the
+        difference Jacobian per call (its rhs calls included)."""
+        step = Counter(runtime["step"])
+        calls = {kind: step.pop(kind, 0) for kind in ("rhs", "jac")}
+        evaluate = self.operations.get("evaluate", Counter()) + runtime.get("evaluate", Counter())
+        rhs = self.operations["rhs"] + evaluate
+        functions = [FunctionCost("rhs", calls["rhs"], rhs)]
+        if calls["jac"]:
+            if "jacobian" in runtime:
+                differences = Counter(runtime["jacobian"])
+                jacobian = scaled(rhs, differences.pop("rhs")) + differences
+            else:
+                jacobian = self.operations["jacobian"]
+            functions.append(FunctionCost("jacobian", calls["jac"], jacobian))
+        functions.append(FunctionCost("outputs", 1, self.operations["outputs"] + evaluate))
+        if "discrete_update" in self.operations:  # counted in every step: the worst case
+            functions.append(FunctionCost("discrete_update", 1,
+                                          self.operations["discrete_update"]))
+        return functions, step + self.operations["clock"]
 
 
 def check_options(options: EmbeddedOptions, loc: SourceLoc) -> None:
@@ -183,10 +202,12 @@ class _Generator:
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
+        fd = self._fd_context() if program is not None and opts.implicit_method else None
         jac = self.block(self.model.jacobian, "J[{slot}]") \
             if opts.implicit_method and program is None else None
         outputs = self.block(self.output_block(), "y->{slot}")
         start = self.block(self.model.start, "x[{slot}]")
+        clock = f"({self.stem}_real)s->tick * {upper}_DT"
         slot = {p.name: i for i, p in enumerate(self.params)}
         dependent = [(f"p[{slot[self.model.parameters[i].name]}]", self.printer.doprint(e))
                      for i, e in self.model.dependent if not self.model.parameters[i].is_input]
@@ -204,11 +225,11 @@ class _Generator:
             input_defaults=input_defaults,
             inputs_use_p=any("p[" in value for _, value in input_defaults),
             dependent=dependent, rhs=rhs, jac=jac, outputs=outputs, start=start,
-            implicit=self.implicit, work_size=self.work_size(),
+            implicit=self.implicit, step=self._step(), clock=clock,
             output_format="%.9g" if opts.real == "float" else "%.17g",
             default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
             discrete=self._discrete_context(),
-            program=program, fd=self._fd_context() if program is not None else None,
+            program=program, fd=fd,
             runtime_headers=" ".join(RUNTIME_HEADERS),
         )
         env = _environment()
@@ -216,16 +237,15 @@ class _Generator:
                  f"{self.stem}.c": env.get_template("embedded.c.j2").render(context),
                  f"{self.stem}_host.c": env.get_template("embedded_host.c.j2").render(context),
                  "Makefile": env.get_template("embedded_makefile.j2").render(context)}
-        functions = [FunctionCost("rhs", self.rhs_calls(), rhs["operations"]),
-                     FunctionCost("outputs", 1, outputs["operations"])]
-        if program is not None:
-            functions = self._program_costs(program, rhs, outputs)
+        operations = {"rhs": rhs["operations"], "outputs": outputs["operations"],
+                      "clock": count_operations([clock])}
         if jac is not None:
-            functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jac["operations"]))
-        if context["discrete"] is not None:  # counted in every step: the worst case
-            functions.append(FunctionCost("discrete_update", 1,
-                                          context["discrete"]["update_block"]["operations"]))
-        return EmbeddedCode(self.stem, files, functions, self.method_operations(),
+            operations["jacobian"] = jac["operations"]
+        if program is not None:
+            operations["evaluate"] = program["operations"]
+        if context["discrete"] is not None:
+            operations["discrete_update"] = context["discrete"]["update_block"]["operations"]
+        return EmbeddedCode(self.stem, files, operations,
                             input_names=[p.name for p in self.inputs],
                             output_names=list(self.output_names))
 
@@ -247,19 +267,6 @@ class _Generator:
             scale=[self.printer._number(float(s.nominal)) for s in self.model.states],
             epsilon=embedded_program.FD_EPSILON[self.options.real])
 
-    def _program_costs(self, program: dict, rhs: dict, outputs: dict) -> list[FunctionCost]:
-        """rhs and outputs each evaluate the program; the Jacobian differences the rhs."""
-        rhs_ops = program["operations"] + rhs["operations"]
-        functions = [FunctionCost("rhs", self.rhs_calls(), rhs_ops),
-                     FunctionCost("outputs", 1, program["operations"] + outputs["operations"])]
-        if self.options.implicit_method:
-            fd = self._fd_context()
-            fabs = "fabsf" if self.options.real == "float" else "fabs"
-            jacobian = embedded_program.fd_jacobian_ops(
-                rhs_ops, fd["groups"], len(fd["columns"]), len(fd["entries"]), fabs)
-            functions.insert(1, FunctionCost("jacobian", self.jacobian_calls(), jacobian))
-        return functions
-
     def _discrete_context(self) -> dict | None:
         """Start and update code of the discrete states, and their schedule in steps."""
         if not self.discrete:
@@ -276,42 +283,13 @@ class _Generator:
     def _default(self, value: sympy.Expr) -> str:
         return self.printer._number(float(value)) if not value.free_symbols else "0"
 
-    # -- sizes and costs --------------------------------------------------------
-    def work_size(self) -> int:
-        n, m = self.n, len(self.implicit)
-        sizes = {"euler": n, "rk4": 5 * n, "implicit-euler": n * n + 2 * n,
-                 "linearly-implicit-euler": n * n + m * m + n + m}
-        return max(1, sizes[self.options.method])
-
-    def rhs_calls(self) -> int:
-        return {"euler": 1, "rk4": 4, "implicit-euler": self.options.newton_iterations,
-                "linearly-implicit-euler": 1}[self.options.method]
-
-    def jacobian_calls(self) -> int:
-        return self.options.newton_iterations if self.options.method == "implicit-euler" else 1
-
-    def method_operations(self) -> Counter:
-        """The real arithmetic of dy_embedded.h for one step, counted from its loops."""
-        n, m, method = self.n, len(self.implicit), self.options.method
-        fabs = "fabsf" if self.options.real == "float" else "fabs"
-        ops = Counter({"mul": 1})  # t = tick * dt
-        if method == "euler":
-            ops.update({"add": n, "mul": n})
-        elif method == "rk4":
-            ops.update({"add": 7 * n + 3, "mul": 5 * n, "div": n + 1})
-        elif method == "implicit-euler":
-            per_iteration = _iteration_matrix_ops(n) + embedded_program.lu_ops(n, fabs)
-            per_iteration.update({"add": 3 * n, "mul": n})
-            ops.update(scaled(per_iteration, self.options.newton_iterations))
-            ops.update({"add": 1})
-        else:
-            ops.update(_iteration_matrix_ops(m) + embedded_program.lu_ops(m, fabs))
-            ops.update({"mul": m + n, "add": n})
-        return +ops
-
-
-def _iteration_matrix_ops(m: int) -> Counter:
-    return Counter({"mul": m * m, "add": m * m})
+    def _step(self) -> dict:
+        """The runtime's step function and the sizes its dy_costs.h macros take."""
+        n, method = self.n, self.options.method
+        work = f"{n}, {len(self.implicit)}" if method == "linearly-implicit-euler" else f"{n}"
+        costs = f"{n}, {self.options.newton_iterations}" if method == "implicit-euler" else work
+        return {"function": "dy_step_" + method.replace("-", "_"), "work_sizes": work,
+                "cost_sizes": costs}
 
 
 def _offsets(sizes: list[int]) -> list[int]:

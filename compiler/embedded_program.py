@@ -8,14 +8,13 @@ Jacobian, so the implicit methods get forward differences in the columns they re
 from __future__ import annotations
 
 import re
-from collections import Counter
 
 import sympy
 
 from dynco.compiler.codegen import solve_step
 from dynco.compiler.derive import DerivedModel
 from dynco.compiler.derive_program import Program, SolveStep
-from dynco.compiler.opcount import count_operations, scaled
+from dynco.compiler.opcount import count_operations
 from dynco.dsl.expr import symbol
 
 # sqrt of the precision's machine epsilon: the usual forward-difference increment
@@ -24,19 +23,13 @@ FD_EPSILON = {"double": "1.4901161193847656e-08", "float": "3.4526698e-04f"}
 
 def program_context(printer, program: Program, real: str) -> dict:
     """The printed steps of `program` (real: the C type), the arguments they read and
-    their operation count."""
-    suffix = "f" if real == "float" else ""
+    the operation count of their expressions (the solves' is the runtime's)."""
     steps = [solve_step(printer, step) if isinstance(step, SolveStep)
              else _assign_step(printer, step, real) for step in program.steps]
     expressions = [expr for step in steps for _, expr in step["temps"] + step["results"]]
     text = " ".join(expressions)
-    operations = count_operations(expressions)
-    for step in program.steps:
-        if isinstance(step, SolveStep):
-            size = step.system.size
-            operations.update(cholesky_ops(size, "sqrt" + suffix) if step.cholesky
-                              else lu_ops(size, "fabs" + suffix))
-    return {"n_values": program.n_values, "steps": steps, "operations": operations,
+    return {"n_values": program.n_values, "steps": steps,
+            "operations": count_operations(expressions),
             "uses_t": re.search(r"(?<![\w>.])t\b", text) is not None, "uses_x": "x[" in text,
             "uses_p": "p[" in text, "uses_u": "u->" in text}
 
@@ -107,32 +100,3 @@ def rhs_dependencies(model: DerivedModel) -> list[set[int]]:
     for slot, expr in model.rhs.results:
         rows[slot] = depends(expr)
     return rows
-
-
-def fd_jacobian_ops(rhs_ops: Counter, groups: int, columns: int, entries: int,
-                    fabs: str) -> Counter:
-    """dy_fd_jacobian: groups + 1 right-hand sides and the difference quotients."""
-    ops = scaled(rhs_ops, groups + 1)
-    ops.update({fabs: columns, "add": 2 * columns + entries, "mul": columns, "div": entries})
-    return ops
-
-
-def cholesky_ops(n: int, sqrt: str) -> Counter:
-    """dy_dense_cholesky_solve's arithmetic, counted along its loops."""
-    ops = Counter({sqrt: n, "compare": n, "div": 2 * n})
-    for j in range(n):
-        ops.update({"mul": j, "add": j})
-        ops.update(scaled(Counter({"mul": j, "add": j, "div": 1}), n - 1 - j))
-    ops.update({"mul": n * (n - 1), "add": n * (n - 1)})  # the two triangular solves
-    return ops
-
-
-def lu_ops(n: int, fabs: str) -> Counter:
-    """dy_dense_lu_solve's arithmetic (no row exchange counted), along its loops."""
-    ops = Counter({"div": n})
-    for k in range(n):
-        below = n - 1 - k
-        ops.update({"compare": below + 1, fabs: 2 * below + 1})
-        ops.update(scaled(Counter({"div": 1, "mul": below + 1, "add": below + 1}), below))
-        ops.update({"mul": below, "add": below})  # back substitution of row k
-    return ops

@@ -5,6 +5,7 @@ import json
 import os
 import shutil
 import subprocess
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -12,6 +13,7 @@ from typing import Callable
 from dynco.compiler.build import build_embedded_host, runtime_dir
 from dynco.compiler.embedded import EmbeddedCode, EmbeddedOptions, check_options, \
     generate_embedded
+from dynco.compiler.opcount import scaled
 from dynco.compiler.stability import StabilityReport, check_step_stability
 from dynco.dsl.source import DyncoError
 
@@ -82,7 +84,7 @@ def build_embedded(model, out_dir: Path, progress: Progress | None = None, measu
     host = out_dir / cached.name
     shutil.copy2(cached, host)
     timing = _measure(host) if measure else {}
-    cost = cost_report(code, options, timing)
+    cost = cost_report(code, options, runtime_costs(host), timing)
     (out_dir / f"{code.stem}_cost.json").write_text(json.dumps(cost, indent=2) + "\n")
     (out_dir / f"{code.stem}_cost.txt").write_text(cost_text(cost))
     return EmbeddedBuild(out_dir, code, options, stability, host, cost)
@@ -136,7 +138,23 @@ def _measure(host: Path) -> dict:
     return run(steps) | {"benchmark_steps": steps}
 
 
-def cost_report(code: EmbeddedCode, options: EmbeddedOptions, timing: dict) -> dict:
+def runtime_costs(host: Path) -> dict[str, Counter]:
+    """What the runtime's functions cost for this model's sizes, by part, as the host
+    harness prints them from dy_costs.h."""
+    done = subprocess.run([str(host), "--costs"], capture_output=True, text=True, check=True)
+    parts: dict[str, Counter] = {}
+    for line in done.stdout.splitlines():
+        part, kind, count = line.split()
+        parts.setdefault(part, Counter())[kind] += int(count)
+    return parts
+
+
+def cost_report(code: EmbeddedCode, options: EmbeddedOptions, runtime: dict[str, Counter],
+                timing: dict) -> dict:
+    functions, method = code.step_costs(runtime)
+    per_step = Counter(method)
+    for function in functions:
+        per_step.update(scaled(function.operations, function.calls_per_step))
     return {
         "model": code.stem,
         "method": options.method,
@@ -146,9 +164,9 @@ def cost_report(code: EmbeddedCode, options: EmbeddedOptions, timing: dict) -> d
         else None,
         "functions": [{"name": f.name, "calls_per_step": f.calls_per_step,
                        "operations": dict(sorted(f.operations.items()))}
-                      for f in code.functions],
-        "method_operations": dict(sorted(code.method_operations.items())),
-        "per_step": dict(sorted(code.operations_per_step().items())),
+                      for f in functions],
+        "method_operations": dict(sorted(method.items())),
+        "per_step": dict(sorted(per_step.items())),
         "state_bytes": int(timing["state_bytes"]) if "state_bytes" in timing else None,
         "host_ns_per_step": timing.get("ns_per_step"),
         "host": os.uname().machine if hasattr(os, "uname") else None,

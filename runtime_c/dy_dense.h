@@ -7,6 +7,7 @@
  *
  * The includer defines DY_REAL (float or double) and DY_FABS, DY_SQRT in that precision
  * first: a generated simulation model in double, an embedded loop in its own precision.
+ * Operation counts: dy_costs.h, to be changed with the loops here.
  */
 #ifndef DY_DENSE_H
 #define DY_DENSE_H

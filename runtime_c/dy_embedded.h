@@ -4,7 +4,8 @@
  * in that precision, then includes this file, so the methods and the dense solves of
  * dy_dense.h are compiled in the model's own precision. Every function works on
  * caller-owned arrays of fixed size: no heap, no stdio, no recursion. Unused helpers cost
- * nothing (static inline).
+ * nothing (static inline). Work sizes and operation counts: dy_costs.h, to be changed
+ * with the loops here.
  */
 #ifndef DY_EMBEDDED_H
 #define DY_EMBEDDED_H
@@ -30,7 +31,7 @@ static inline void dy_zero(int n, dy_real *v)
         v[i] = 0;
 }
 
-/* work: n reals */
+/* work: DY_STEP_EULER_WORK(n) reals */
 static inline void dy_step_euler(int n, dy_rhs_fn f, const void *context, dy_real t, dy_real h,
                                  dy_real *x, dy_real *work)
 {
@@ -38,7 +39,7 @@ static inline void dy_step_euler(int n, dy_rhs_fn f, const void *context, dy_rea
     dy_axpy(n, h, work, x, x);
 }
 
-/* Classical fourth-order Runge-Kutta. work: 5 n reals */
+/* Classical fourth-order Runge-Kutta. work: DY_STEP_RK4_WORK(n) reals */
 static inline void dy_step_rk4(int n, dy_rhs_fn f, const void *context, dy_real t, dy_real h,
                                dy_real *x, dy_real *work)
 {
@@ -72,7 +73,7 @@ static inline void dy_iteration_matrix(int n, int m, const int *index, dy_real h
  * from x1 = x, so that the worst-case step time is fixed. Starting from x rather
  * than an explicit predictor keeps the first iterate bounded on stiff modes (the
  * first Newton step is then the linearly implicit Euler step).
- * index: 0..n-1; work: n*n + 2 n reals. */
+ * index: 0..n-1; work: DY_STEP_IMPLICIT_EULER_WORK(n) reals. */
 static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
                                           const void *context, dy_real t, dy_real h,
                                           int iterations, const int *index, dy_real *x,
@@ -102,7 +103,7 @@ static inline void dy_step_implicit_euler(int n, dy_rhs_fn f, dy_jac_fn jac,
  * explicit Euler on the others: one Jacobian, one m x m factorisation and one
  * solve per step, (I - h J_II) dx_I = h f_I(t, x), the cross terms J_IE dropped.
  * With position and velocity of a stiff subsystem both implicit this is Rill's
- * partial implicit Euler. work: n*n + m*m + n + m reals. */
+ * partial implicit Euler. work: DY_STEP_LINEARLY_IMPLICIT_EULER_WORK(n, m) reals. */
 static inline void dy_step_linearly_implicit_euler(int n, int m, const int *implicit,
                                                    dy_rhs_fn f, dy_jac_fn jac,
                                                    const void *context, dy_real t, dy_real h,

@@ -9,6 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from dynco.compiler import build
 from dynco.compiler.api import read_csv
 from dynco.compiler.cli import main
 from dynco.compiler.embedded_target import build_embedded
@@ -108,6 +109,33 @@ def test_cost_report_counts_match_the_equations_and_the_c_text(write_model, tmp_
     assert cost["state_bytes"] > 0 and cost["host_ns_per_step"] > 0
     text = (build.out_dir / "counted_cost.txt").read_text()
     assert "host time per step" in text and "state struct" in text
+
+
+def test_cost_report_and_work_array_follow_the_runtime_header(write_model, tmp_path,
+                                                              monkeypatch):
+    """The runtime's sizes and counts come from dy_costs.h as the C compiler reads it: a
+    different macro there changes the report and the state struct."""
+    path = write_model(COUNTED)
+    stock = build_embedded(path, tmp_path / "stock", measure=False, method="rk4", dt=1e-3)
+    package = tmp_path / "package"
+    shutil.copytree(build.runtime_dir(), package / "runtime_c")
+    header = package / "runtime_c" / "dy_costs.h"
+    text = header.read_text()
+    planted = text.replace("X(add, (k) * (7 * (n) + 3))", "X(add, (k) * (7 * (n) + 1003))") \
+        .replace("#define DY_STEP_RK4_WORK(n) (5 * (n))", "#define DY_STEP_RK4_WORK(n) (6 * (n))")
+    assert planted.count("1003") == 1 and "(6 * (n))" in planted
+    header.write_text(planted)
+    monkeypatch.setattr(build, "PACKAGE_ROOT", package)
+    changed = build_embedded(path, tmp_path / "planted", measure=False, method="rk4", dt=1e-3)
+    for key in ("method_operations", "per_step"):
+        assert changed.cost[key] == stock.cost[key] | {"add": stock.cost[key]["add"] + 1000}
+    assert changed.cost["functions"] == stock.cost["functions"]
+
+    def state_bytes(result) -> int:
+        done = subprocess.run([str(result.host), "--benchmark", "1"], capture_output=True,
+                              text=True, check=True)
+        return int(done.stdout.split("state_bytes")[1])
+    assert state_bytes(changed) == state_bytes(stock) + 2 * 8  # n more doubles of work
 
 
 STIFF = """
