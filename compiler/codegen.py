@@ -89,8 +89,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
         program=None if model.program is None else _program(printer, model.program),
-        jacobian_pattern=None if model.program is not None else _pattern(len(model.states),
-                                                                           model.jacobian),
+        jacobian_pattern=(None if model.program is not None
+                          else _pattern(len(model.states), model.jacobian)),
         discrete=None if model.discrete is None else dict(
             offset=len(model.parameters), n=len(discrete_states),
             base_period=repr(float(model.discrete.base_period)),
