@@ -28,9 +28,9 @@ LENGTH, MASS, INERTIA, CALLS = 0.5, 1.0, 0.02, 200_000
 HARNESS = r"""#define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <time.h>
-#include "dynco_model.h"
+#include "dy_model.h"
 int main(void) {
-    const dy_model *m = dynco_main_model();
+    const dy_model *m = dy_main_model();
     double x[64], p[64], f[64], sink = 0.0;
     struct timespec a, b;
     long i, calls = %(calls)d;
@@ -71,7 +71,7 @@ def time_dynco(n: int, work: Path) -> dict[str, float]:
         (work / name).write_text(text)
     (work / "harness.c").write_text(HARNESS % {"calls": CALLS})
     rt = runtime_dir()
-    sources = [work / f"{code.stem}_model.c", rt / "dy_linalg.c", work / "harness.c"]
+    sources = [work / f"{code.stem}_model.c", work / "harness.c"]
     subprocess.run(["cc", *C_FLAGS, f"-I{rt}", "-o", str(work / "bench"), *map(str, sources),
                     "-lm"], check=True)
     compiled_at = time.perf_counter()

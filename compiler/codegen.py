@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import re
+from bisect import bisect_left
 from dataclasses import dataclass
 
 import jinja2
@@ -13,7 +14,7 @@ from dynco.compiler.derive_program import Program, SolveStep
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.names import c_stem
 
-RUNTIME_SOURCES = ("cvode_main.c", "csv_writer.c", "dy_linalg.c")
+RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_csv.c")
 
 
 @dataclass
@@ -93,6 +94,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         state_macros=[_macro(s.name) for s in model.states],
         param_macros=[_macro(p.name) for p in model.parameters],
         program=None if model.program is None else _program(printer, model.program),
+        jacobian_pattern=(None if model.program is not None
+                          else _pattern(len(model.states), model.jacobian)),
         discrete=None if model.discrete is None else dict(
             offset=len(model.parameters), n=len(discrete_states),
             base_period=repr(float(model.discrete.base_period)),
@@ -118,12 +121,7 @@ def _program(printer: _Printer, program: Program) -> dict:
     steps = []
     for step in program.steps:
         if isinstance(step, SolveStep):
-            n = step.system.size
-            printed = _block(printer, step.entries)
-            printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]",
-                                   expr) for slot, expr in printed["results"]]
-            steps.append({**printed, "n": n, "solution": step.solution,
-                          "solver": "dy_cholesky_solve" if step.cholesky else "dy_lu_solve"})
+            steps.append(solve_step(printer, step))
         else:
             statements = [(f"v[{target}]" if isinstance(target, int)
                            else f"const double {printer.doprint(target)}", printer.doprint(expr))
@@ -132,6 +130,24 @@ def _program(printer: _Printer, program: Program) -> dict:
                           **_uses(" ".join(e for _, e in statements))})
     return {"n_values": program.n_values, "steps": steps,
             **{flag: any(s[flag] for s in steps) for flag in ("uses_t", "uses_x", "uses_p")}}
+
+
+def solve_step(printer: _Printer, step: SolveStep) -> dict:
+    """The entries of A and b printed into dy_A and dy_b, and the dy_dense.h solver."""
+    n = step.system.size
+    printed = _block(printer, step.entries)
+    printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]", expr)
+                          for slot, expr in printed["results"]]
+    return {**printed, "n": n, "solution": step.solution,
+            "solver": "dy_dense_cholesky_solve" if step.cholesky else "dy_dense_lu_solve"}
+
+
+def _pattern(n: int, jacobian: CodeBlock) -> dict[str, list[int]]:
+    """The entries the Jacobian writes (slots row + n * col) as compressed sparse columns."""
+    entries = sorted(divmod(slot, n) for slot, _ in jacobian.results)  # (col, row)
+    columns = [column for column, _ in entries]
+    return {"column_start": [bisect_left(columns, j) for j in range(n + 1)],
+            "row": [row for _, row in entries]}
 
 
 def _block(printer: _Printer, block: CodeBlock) -> dict:
