@@ -24,9 +24,9 @@ class CodeBlock:
 
 @dataclass
 class SolveStep:
-    """Fill A (row-major, zeroed first) and b from `entries`, solve, store the solution.
+    """Fill A (column-major, zeroed first) and b from `entries`, solve, store the solution.
 
-    Slots of `entries`: row * n + col for A, n * n + i for b[i].
+    Slots of `entries`: row + n * col for A, n * n + i for b[i].
     """
 
     system: LinearSystem

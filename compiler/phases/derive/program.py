@@ -41,7 +41,7 @@ def build_program(ode: OdeSystem) -> Program:
 
 def _solve_step(system: LinearSystem, slots: dict[sympy.Symbol, int]) -> SolveStep:
     n = system.size
-    entries = [(row * n + col, e) for (row, col), e in sorted(system.matrix.items())]
+    entries = [(row + n * col, e) for (row, col), e in sorted(system.matrix.items())]
     entries += [(n * n + i, e) for i, e in enumerate(system.rhs)]
     solution = []
     for state in system.states:
