@@ -342,6 +342,10 @@ def test_length_limit() -> None:
     error_at("x" * (MAX_LENGTH + 1), "x")
 
 
+def test_an_expression_of_exactly_the_limit_parses() -> None:
+    assert parse("x" * MAX_LENGTH) == symbol("x" * MAX_LENGTH)
+
+
 def test_long_sum_parses() -> None:
     expr = parse(" + ".join(f"x{i}" for i in range(1500)))
     assert len(names_in(expr)) == 1500
