@@ -65,6 +65,23 @@ def test_flags_override_the_experiment(write_model):
     np.testing.assert_allclose(res.x, np.exp(-0.5 * res.time), rtol=1e-8)
 
 
+def test_dependent_parameters_follow_an_override_in_dependency_order(write_model):
+    path = write_model("""
+    model: Chain
+    parameters:
+      c: b + 1
+      b: 2*a
+      a: 1
+    states:
+      x: {start: 0}
+    equations:
+      - der(x) = c
+    experiment: {stop_time: 1, output_interval: 0.5}
+    """)
+    np.testing.assert_allclose(simulate(path).x, [0, 1.5, 3], rtol=1e-9)
+    np.testing.assert_allclose(simulate(path, params={"a": 3}).x, [0, 3.5, 7], rtol=1e-9)
+
+
 def test_looser_tolerance_is_less_accurate(write_model):
     path = write_model(DECAY)
     exact = 3.0 * math.exp(-2.0)
@@ -73,12 +90,24 @@ def test_looser_tolerance_is_less_accurate(write_model):
     assert tight < 1e-8 < loose
 
 
+def solver_counters(stderr: str) -> dict[str, float]:
+    """The `--stats` line: 'dynco: steps 12, rhs evals 30, ...' as {'steps': 12, ...}."""
+    line = next(line for line in stderr.splitlines() if line.startswith("dynco: steps"))
+    pairs = (item.rsplit(" ", 1) for item in line.removeprefix("dynco: ").split(", "))
+    return {name: float(value) for name, value in pairs}
+
+
 def test_adams_solver(write_model):
     exe = build_model(write_model(DECAY))
-    done = run(exe, "--adams", "--rtol", "1e-10", "--atol", "1e-12")
+    done = run(exe, "--adams", "--stats", "--rtol", "1e-10", "--atol", "1e-12")
     assert done.returncode == 0
     last = done.stdout.strip().splitlines()[-1].split(",")
     assert float(last[2]) == pytest.approx(3.0 * math.exp(-2.0), rel=1e-8)
+    # Adams runs with fixed-point iteration, BDF with Newton on the dense Jacobian
+    adams = solver_counters(done.stderr)
+    bdf = solver_counters(run(exe, "--bdf", "--stats", "--rtol", "1e-10", "--atol", "1e-12").stderr)
+    assert adams["linear setups"] == adams["jacobian evals"] == 0, adams
+    assert bdf["linear setups"] > 0 and bdf["jacobian evals"] > 0, bdf
 
 
 @pytest.mark.parametrize("args,message", [
