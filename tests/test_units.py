@@ -139,3 +139,30 @@ def test_a_unit_error_behind_a_decimal_factor_is_found(write_model, capsys):
         """)
     assert main(["check", str(path)]) == 2
     assert f"{path}:8:3: error: unit mismatch" in capsys.readouterr().err
+
+
+HELD_SPEED = """
+model: HeldSpeed
+states:
+  x: {start: 0, unit: m}
+discrete:
+  zoh:
+    rate: 10
+    states:
+      u: {start: 500, unit: mm/s}
+    update:
+      u: u
+equations:
+  - der(x) = u
+experiment: {stop_time: 1, rtol: 1e-10, atol: 1e-12}
+"""
+
+
+def test_a_discrete_state_is_converted_to_si(write_model):
+    assert simulate(write_model(HELD_SPEED)).x[-1] == pytest.approx(0.5, rel=1e-9)
+
+
+def test_a_discrete_state_of_the_wrong_dimension_is_a_mismatch(write_model, capsys):
+    path = write_model(HELD_SPEED.replace("unit: mm/s", "unit: mm"))
+    assert main(["check", str(path)]) == 2
+    assert f"{path}:12:5: error: unit mismatch" in capsys.readouterr().err
