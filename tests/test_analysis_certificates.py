@@ -97,13 +97,34 @@ def test_chen_dV_and_the_lyapunov_equation():
     assert cert.decrease == [] and cert.held_inputs == {"v": 0.0}
 
 
+def auto_lyapunov_of(path, **overrides):
+    _, ode = to_ode(load_model_file(path))
+    return analyse(ode, AnalysisRequest(overrides=overrides, auto_lyapunov=True)).auto_lyapunov
+
+
 def test_chen_auto_lyapunov_solves_the_design_equation():
-    _, ode = to_ode(load_model_file(CHEN))
-    report = analyse(ode, AnalysisRequest(overrides={"gamma": 0}, auto_lyapunov=True))
-    auto, A = report.auto_lyapunov, report.linearisation.A
+    auto = auto_lyapunov_of(CHEN, gamma=0)
+    A = np.array([[0.0, 1.0], [-4.0, -2.0]])  # x1' = x2, x2' = -(k1 x1 + k2 x2)/m
     np.testing.assert_allclose(A.T @ auto.P + auto.P @ A, -auto.Q, atol=1e-12)
-    # with Q = I the closed form would be [[1.5, 0.125], [0.125, 0.3125]] (a = 4, b = 2)
-    assert auto.decay_rate > 0
+    assert np.linalg.eigvalsh(auto.Q).min() > 0
+    largest_a = np.linalg.eigvals(np.linalg.solve(auto.P, auto.Q)).real.min()  # Q >= a P
+    assert auto.decay_rate == pytest.approx(largest_a, rel=1e-9)
+
+
+def test_auto_lyapunov_decay_rate_of_uncoupled_modes_is_twice_the_slowest(write_model):
+    """x' = -x, y' = -3 y: with Q = I, P = diag(1/2, 1/6), so V = x^2/2 + y^2/6 and
+    dV/dt = -(x^2 + y^2) <= -2 V; the y mode alone would allow 6."""
+    path = write_model("""
+        model: TwoRates
+        states: {x: {start: 1}, y: {start: 1}}
+        equations:
+          - der(x) = -x
+          - der(y) = -3*y
+        """)
+    auto = auto_lyapunov_of(path)
+    np.testing.assert_allclose(auto.P, np.diag([1 / 2, 1 / 6]), rtol=1e-12)
+    np.testing.assert_allclose(auto.Q, np.eye(2), rtol=1e-12)
+    assert auto.decay_rate == pytest.approx(2.0, rel=1e-12)
 
 
 def test_sampled_certificate_says_so(capsys):
