@@ -68,6 +68,52 @@ def test_order_of_accuracy(write_model, tmp_path, method, order, options):
     assert math.log2(coarse / fine) == pytest.approx(order, abs=0.15)
 
 
+STIFF_LINEAR = """
+model: StiffLinear
+states:
+  a: {start: 1}
+  b: {start: -0.5}
+  c: {start: 0.25}
+equations:
+  - der(a) = -50*a + 2*b
+  - der(b) = 3*a - b + c
+  - der(c) = b - 0.2*c
+"""
+STIFF_A = np.array([[-50.0, 2, 0], [3, -1, 1], [0, 1, -0.2]])
+
+
+def linearly_implicit_recursion(x0, h: float, steps: int, implicit: list[int]) -> np.ndarray:
+    """x(k+1) = x(k) + h f, with (I - h A_II) solved on the implicit rows I: the cross
+    terms A_IE dropped; all rows implicit, this is (I - h A)^-1 x(k)."""
+    rows, x = [np.array(x0, float)], np.array(x0, float)
+    block = np.ix_(implicit, implicit)
+    for _ in range(steps):
+        delta = h * STIFF_A @ x
+        delta[implicit] = np.linalg.solve(np.eye(len(implicit)) - h * STIFF_A[block],
+                                          delta[implicit])
+        x = x + delta
+        rows.append(x)
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("method, implicit", [
+    ("implicit-euler", None),
+    ("linearly-implicit-euler", None),
+    ("linearly-implicit-euler", ["a"]),
+])
+def test_implicit_steps_are_the_exact_recursion(write_model, tmp_path, method, implicit):
+    """h = 0.05: explicit Euler on the -50 row would be |1 - 2.5| > 1 per step."""
+    options = {"implicit": implicit} if implicit else {}
+    build = build_embedded(write_model(STIFF_LINEAR), tmp_path / "out", measure=False,
+                           method=method, dt=0.05, **options)
+    result = run_host(build, "--steps", "20")
+    rows = [0] if implicit else [0, 1, 2]
+    expected = linearly_implicit_recursion([1, -0.5, 0.25], 0.05, 20, rows)
+    np.testing.assert_allclose(result.time, 0.05 * np.arange(21), rtol=1e-12)
+    computed = np.stack([result.a, result.b, result.c], axis=1)
+    np.testing.assert_allclose(computed, expected, rtol=1e-12, atol=1e-14)
+
+
 def test_float_build_agrees_with_double_to_single_precision(write_model, tmp_path):
     path = write_model(FORCED_AND_OSCILLATOR)
     results = [run_host(build_embedded(path, tmp_path / real, measure=False, method="rk4",
