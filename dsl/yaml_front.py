@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from pathlib import Path
 
 import sympy
@@ -128,6 +129,8 @@ class _Model:
         value = self.scalar(node, what)
         if isinstance(value, bool) or value is None:
             raise DyncoError(f"{what} must be an expression, got {node.value!r}", self.loc(node))
+        if isinstance(value, float) and not math.isfinite(value):  # str() would give a name
+            raise DyncoError(f"{what} is not a finite number, got {node.value!r}", self.loc(node))
         return str(value)
 
     def expression(self, node: Node, what: str):

@@ -25,10 +25,17 @@ CASES = [
     ("yaml syntax", "model: X\nstates:\n  h: {start: 1\n", 4, "YAML syntax error"),
     ("unknown top-level key", GOOD + "solver_options: {}\n", 9, "unknown key 'solver_options'"),
     ("unknown name", GOOD.replace("-k*sqrt(h)", "-k*sqrt(hh)"), 8, "unknown name 'hh'"),
-    ("import", GOOD.replace("-k*sqrt(h)", "__import__('os').system('true')"), 8, ""),
-    ("attribute access", GOOD.replace("-k*sqrt(h)", "h.__class__"), 8, ""),
-    ("lambda", GOOD.replace("-k*sqrt(h)", "(lambda q: q)(h)"), 8, ""),
-    ("comprehension", GOOD.replace("-k*sqrt(h)", "sum([h for h in (1, 2)])"), 8, ""),
+    ("import", GOOD.replace("-k*sqrt(h)", "__import__('os').system('true')"), 8,
+     "strings are not allowed"),
+    ("import without a string", GOOD.replace("-k*sqrt(h)", "__import__(h)"), 8,
+     "names may not start with '_' ('__import__')"),
+    ("attribute access", GOOD.replace("-k*sqrt(h)", "h.__class__"), 8,
+     "names may not start with '_' ('__class__')"),
+    # quoted: unquoted, YAML reads `q: q` as a mapping before the expression parser sees it
+    ("lambda", GOOD.replace("- A*der(h) = -k*sqrt(h)", '- "A*der(h) = (lambda q: q)(h)"'), 8,
+     "the Python keyword 'lambda' is not part of the expression language"),
+    ("comprehension", GOOD.replace("-k*sqrt(h)", "sum([h for h in (1, 2)])"), 8,
+     "square brackets are not allowed"),
     ("duplicate name", GOOD.replace("states:\n", "states:\n  A: {start: 0}\n"), 6,
      "duplicate name 'A'"),
     ("duplicate key", GOOD.replace("  k: {", "  A: {value: 1}\n  k: {"), 4, "duplicate name 'A'"),
@@ -45,7 +52,8 @@ CASES = [
      8, "algebraic loop"),
     ("unit mismatch", GOOD.replace("-k*sqrt(h)", "-k*h"), 8, "unit mismatch"),
     ("non-numeric parameter", GOOD.replace("value: 2.0", "value: two"), 3, "'two'"),
-    ("non-finite parameter", GOOD.replace("value: 2.0", "value: .inf"), 3, ""),
+    ("non-finite parameter", GOOD.replace("value: 2.0", "value: .inf"), 3,
+     "value of parameter A is not a finite number, got '.inf'"),
 ]
 
 
