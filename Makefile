@@ -8,7 +8,7 @@ PY      := $(VENV)/bin/python
 DEMO    := build/demo
 APT_PACKAGES := libsundials-dev gcc-arm-none-eabi
 
-.PHONY: demo test test-all bench setup system-packages clean
+.PHONY: demo test test-all mutation bench setup system-packages clean
 
 demo: setup
 	$(VENV)/bin/dynco simulate examples/hydraulic/cascade_polynomial.yaml \
@@ -20,6 +20,10 @@ test: setup
 
 test-all: setup
 	$(PY) -m pytest -q -m ""
+
+# Plants known bugs one at a time in a temporary copy; reports which the tests miss.
+mutation: setup
+	$(PY) tests/mutation/run.py
 
 bench: setup
 	$(PY) benchmarks/hydraulic_vs_peers.py
