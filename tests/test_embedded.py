@@ -274,10 +274,10 @@ def test_generated_code_compiles_clean_on_host_and_uses_no_heap_or_stdio(
     assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
 
 
-@pytest.mark.skipif(shutil.which("arm-none-eabi-gcc") is None,
-                    reason="arm-none-eabi-gcc is not installed (apt-get install gcc-arm-none-eabi)")
 @pytest.mark.parametrize("real", ["float", "double"])
 def test_generated_code_cross_compiles_for_cortex_m4(write_model, tmp_path, real):
+    assert shutil.which("arm-none-eabi-gcc"), \
+        "arm-none-eabi-gcc is not installed: `make setup` installs gcc-arm-none-eabi"
     build = build_embedded(write_model(COUNTED), tmp_path / "out", measure=False,
                            method="linearly-implicit-euler", dt=1e-3, real=real)
     symbols = _compile("arm-none-eabi-gcc", ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
