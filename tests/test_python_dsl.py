@@ -1,6 +1,8 @@
 """The Python DSL builds the same ModelIR as YAML: identical C for the hydraulic actuator."""
 from __future__ import annotations
 
+import inspect
+
 import pytest
 
 from dynco.compiler import simulate
@@ -62,7 +64,8 @@ def test_python_dsl_errors_point_at_the_users_line():
     m = Model("Bad")
     m.state("x", unit="m")
     m.equation("der(x) = y")  # the line the error must name
+    line = inspect.currentframe().f_lineno - 1
     with pytest.raises(DyncoError) as info:
         m.build()
-    assert info.value.loc.file == __file__
+    assert (info.value.loc.file, info.value.loc.line) == (__file__, line)
     assert "unknown name 'y'" in info.value.message
