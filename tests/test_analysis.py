@@ -37,8 +37,9 @@ def test_actuator_poles_match_the_closed_form():
     pair = np.roots([1, A1, A0])
     expected = np.sort_complex(np.array([0, *pair]))
     np.testing.assert_allclose(poles(report), expected, rtol=1e-9, atol=1e-9)
-    assert pair[0].real == pytest.approx(-1.43, abs=0.01)
-    assert abs(pair[0].imag) == pytest.approx(75.85, abs=0.01)
+    upper = poles(report)[np.argmax(poles(report).imag)]
+    assert upper.real == pytest.approx(-1.43, abs=0.01)  # digest: w_n 75.9, zeta 0.019
+    assert upper.imag == pytest.approx(75.85, abs=0.01)
     assert report["operating_point"]["exact"]
     channel = next(c for c in report["linearisation"]["channels"] if c["input"] == "u")
     assert channel["gain"] == pytest.approx(GAIN, rel=1e-9)
@@ -75,7 +76,7 @@ def test_rotor_pair_linearisation_is_symbolic():
     assert sympy.simplify(B_sym[1, 0] - 4 * Km * I / (Mr * x0**2)) == 0
     a21 = 4 * 1.78e-4 / (75 * 1.5e-3**3)
     assert report.linearisation.A[1, 0] == pytest.approx(a21, rel=1e-12)
-    assert a21 == pytest.approx(2813, abs=1)
+    assert report.linearisation.A[1, 0] == pytest.approx(2813, abs=1)  # reference README
     assert report.linearisation.B[1, 0] == pytest.approx(4 * 1.78e-4 / (75 * 1.5e-3**2))
     np.testing.assert_allclose(np.sort(report.linearisation.poles.real),
                                [-np.sqrt(a21), np.sqrt(a21)], rtol=1e-12)

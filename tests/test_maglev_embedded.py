@@ -35,7 +35,6 @@ def test_open_loop_magnet_grows_with_sqrt_2g_over_z0(tmp_path):
     growing = [m.eigenvalue for m in build.stability.growing_modes]
     assert len(growing) == 1
     assert growing[0].real == pytest.approx(math.sqrt(2 * G / Z0), rel=1e-9)
-    assert MASS == pytest.approx(3.82, abs=5e-3)  # the digest's 37.5 N at (0.7 A, 5 mm)
 
 
 def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
@@ -59,7 +58,9 @@ def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
         [POLE / R * dVe_dz, 0, -POLE, POLE / R * dVe_dzf],
         [1 / TF, 0, 0, -1 / TF]])
     np.testing.assert_allclose(computed, expected, rtol=1e-9, atol=1e-9)
-    assert np.linalg.eigvals(expected).real.max() < 0
+    assert np.linalg.eigvals(computed).real.max() < 0
+    # the model's mass, seen through dv'/di: the digest's 37.5 N at (0.7 A, 5 mm)
+    assert -dF_di / computed[1, 2] == pytest.approx(3.82, abs=5e-3)
 
 
 def test_levitation_at_3khz_in_float_settles_at_the_design_point(tmp_path):
