@@ -11,7 +11,6 @@ import subprocess
 import numpy as np
 import pytest
 import scipy.signal as sig
-import yaml
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
@@ -181,23 +180,28 @@ def closed_loop(A, B, C, compensators, measure=None, distribute=None):
     return shifts
 
 
-def coefficients(parameters: dict, order: int):
-    return ([parameters[f"a{i}"] for i in range(1, order + 1)],
-            [parameters[f"b{i}"] for i in range(order + 1)])
+def coefficients(path, component: str, order: int):
+    """The compensator's (a1.., b0..) as dynco reads them from the model file."""
+    _, ode = to_ode(load_model_file(path))
+    values = {par.name: float(par.value) for par in ode.parameters if par.value.is_number}
+    return ([values[f"{component}.a{i}"] for i in range(1, order + 1)],
+            [values[f"{component}.b{i}"] for i in range(order + 1)])
 
 
 def example_coefficients(stem: str, component: str, order: int):
-    doc = yaml.safe_load((EXAMPLES / "maglev" / f"{stem}.yaml").read_text())
-    return coefficients(doc["components"][component]["parameters"], order)
+    return coefficients(EXAMPLES / "maglev" / f"{stem}.yaml", component, order)
 
 
 def vehicle_coefficients(mode: str):
-    doc = yaml.safe_load((MODELS / "maglev" / "vehicle_controller.yaml").read_text())
-    return coefficients(doc["components"][mode]["parameters"], 2)
+    return coefficients(MODELS / "maglev" / "vehicle_controller.yaml", mode, 2)
 
 
 SISO_LOOPS = [("rough", "beam_rough_3khz", 4), ("n3", "beam_n3_3khz", 2),
               ("n5", "beam_n5_3khz", 4), ("rotor", "rotor_pair_3khz", 1)]
+# each design's plant file, input and output
+PLANTS = {"rough": ("beam_rough", "Ve", "z1"), "n3": ("beam_reduced_n3", "Ve", "sensor"),
+          "n5": ("beam_reduced_n5", "Ve", "sensor"),
+          "rotor": ("rotor_electromagnet_pair", "dI", "displacement")}
 
 
 def plant_jacobian(path):
@@ -206,8 +210,13 @@ def plant_jacobian(path):
 
 
 def linearise(write_model, stem, inp, out):
-    """(A, B, C) of a plant file from the compiler's Jacobian: the input as a held state
-    (der = 0) and the output's integral as a state make B and C columns and rows of it."""
+    return linearise_with_states(write_model, stem, inp, out)[:3]
+
+
+def linearise_with_states(write_model, stem, inp, out):
+    """(A, B, C) of a plant file from the compiler's Jacobian, and the states' names: the
+    input as a held state (der = 0) and the output's integral as a state make B and C
+    columns and rows of it."""
     path = write_model(f"""
     model: Probe
     components:
@@ -227,7 +236,7 @@ def linearise(write_model, stem, inp, out):
     names = [s.name for s in derived.states]
     x = [k for k, n in enumerate(names) if n.startswith("plant.")]
     u, y = names.index("held"), names.index("area")
-    return J[np.ix_(x, x)], J[np.ix_(x, [u])], J[np.ix_([y], x)]
+    return J[np.ix_(x, x)], J[np.ix_(x, [u])], J[np.ix_([y], x)], [names[k] for k in x]
 
 
 def frequency_response(A, B, C, s):
@@ -248,14 +257,14 @@ def test_open_loop_poles_are_the_papers(stem, expected):
                                rtol=0, atol=1e-4)
 
 
-def test_reduced_beam_models_match_the_digest_gains():
-    def gain(zeros, poles, s):
-        return -7.19 * np.prod([s - z for z in zeros]) / np.prod([s - p for p in poles])
-    assert gain(N3_ZEROS, N3_POLES, 0) == pytest.approx(-2.3636, rel=1e-4)
-    assert gain(N5_ZEROS, N5_POLES, 0) == pytest.approx(-2.2647, rel=1e-4)
-    for w, n3, n5 in [(10, 2.300, 2.153), (53.22, 1.310, 1.782), (100, 0.575, 0.649)]:
-        assert abs(gain(N3_ZEROS, N3_POLES, 1j * w)) == pytest.approx(n3, rel=2e-3)
-        assert abs(gain(N5_ZEROS, N5_POLES, 1j * w)) == pytest.approx(n5, rel=2e-3)
+def test_reduced_beam_models_match_the_digest_gains(write_model):
+    n3 = linearise(write_model, *PLANTS["n3"])
+    n5 = linearise(write_model, *PLANTS["n5"])
+    assert frequency_response(*n3, 0) == pytest.approx(-2.3636, rel=1e-4)
+    assert frequency_response(*n5, 0) == pytest.approx(-2.2647, rel=1e-4)
+    for w, gain3, gain5 in [(10, 2.300, 2.153), (53.22, 1.310, 1.782), (100, 0.575, 0.649)]:
+        assert abs(frequency_response(*n3, 1j * w)) == pytest.approx(gain3, rel=2e-3)
+        assert abs(frequency_response(*n5, 1j * w)) == pytest.approx(gain5, rel=2e-3)
 
 
 def test_vehicle_linearisation_and_modal_poles():
@@ -284,9 +293,11 @@ def test_vehicle_coefficients_are_the_design():
 
 
 @pytest.mark.parametrize("name,stem,order", SISO_LOOPS)
-def test_sampled_loop_poles_are_inside_the_unit_circle(name, stem, order):
-    plant, s_poles = DESIGNS[name]
-    loop = closed_loop(*plant(), [example_coefficients(stem, "ctrl", order)])
+def test_sampled_loop_poles_are_inside_the_unit_circle(write_model, name, stem, order):
+    """The example's compensator on dynco's linearisation of the plant file."""
+    s_poles = DESIGNS[name][1]
+    loop = closed_loop(*linearise(write_model, *PLANTS[name]),
+                       [example_coefficients(stem, "ctrl", order)])
     z = np.linalg.eigvals(loop)
     assert np.abs(z).max() < 1
     placed = np.exp(np.asarray(s_poles) * TS)
@@ -295,7 +306,8 @@ def test_sampled_loop_poles_are_inside_the_unit_circle(name, stem, order):
 
 
 def test_vehicle_sampled_loop_poles_are_inside_the_unit_circle():
-    A, B, C = Vehicle.full()
+    _, B, C = Vehicle.full()
+    A = plant_jacobian(MODELS / "maglev" / "vehicle.yaml")
     signs = Vehicle.signs
     compensators = [vehicle_coefficients(mode) for mode in ("heave", "pitch", "roll")]
     z = np.abs(np.linalg.eigvals(closed_loop(A, B, C, compensators, signs.T / 4, signs)))
@@ -304,8 +316,8 @@ def test_vehicle_sampled_loop_poles_are_inside_the_unit_circle():
     assert np.isclose(z, math.exp(-Vehicle.pole * TS)).any()
 
 
-def test_rotor_linearisation_is_the_closed_form():
-    A, B, _ = rotor_pair()
+def test_rotor_linearisation_is_the_reference_readme(write_model):
+    A, B, _ = linearise(write_model, *PLANTS["rotor"])
     assert (A[1, 0], B[1, 0]) == (pytest.approx(2813, abs=1), pytest.approx(4.22, abs=5e-3))
 
 
@@ -343,6 +355,37 @@ def test_cvode_and_embedded_loop_agree(stem, signal, tmp_path):
     assert error < 1e-5 * transient, error / transient
     settled = np.abs(y_ref[-200:] - y_ref[-1]).max()   # last 0.2 s: stable and settled
     assert settled < 1e-2 * transient
+
+
+def sampled_output(A, B, C, x0, compensator, samples: int) -> np.ndarray:
+    """y(k Ts), k = 0..samples, of the loop on the exact ZOH plant. The first update is at
+    Ts (u = 0 before it), from zero histories; from then on closed_loop's transition."""
+    Ad, _, Cd = zoh(A, B, C)
+    loop = closed_loop(A, B, C, [compensator])
+    state = np.zeros(len(loop))
+    state[:len(x0)] = Ad @ x0
+    outputs = [(Cd @ x0).item()]
+    for _ in range(samples):
+        outputs.append((Cd @ state[:len(x0)]).item())
+        state = loop @ state
+    return np.array(outputs)
+
+
+@pytest.mark.parametrize("name,stem,order", SISO_LOOPS[:3])
+def test_cvode_run_of_a_linear_beam_loop_is_the_sampled_recursion(write_model, name, stem,
+                                                                   order):
+    """CVODE with the discrete block against the recursion on scipy's ZOH plant: the
+    plant from dynco's linearisation (exact for these linear files), the compensator's
+    difference equation written in closed_loop."""
+    A, B, C, states = linearise_with_states(write_model, *PLANTS[name])
+    result = simulate(EXAMPLES / "maglev" / f"{stem}.yaml")
+    x0 = np.array([result[state][0] for state in states])
+    every = round(float(result.time[1] - result.time[0]) / TS)
+    samples = every * (len(result.time) - 1)
+    expected = sampled_output(A, B, C, x0, example_coefficients(stem, "ctrl", order), samples)
+    computed = result[dict(EXAMPLE_SIGNALS)[stem]]
+    error = np.abs(computed - expected[::every]).max() / np.abs(expected).max()
+    assert error < 1e-6, error  # CVODE's rtol 1e-10, amplified by the unstable plants
 
 
 @pytest.mark.parametrize("stem,inp,out,zeros,poles,gain", [
