@@ -11,6 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 import scipy.signal as sig
+from scipy.integrate import solve_ivp
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
@@ -48,7 +49,10 @@ def zpk_plant(zeros, poles, gain=-7.19):
     return A, B, C
 
 
-def rotor_pair(Km=1.78e-4, Mr=75.0, x0=1.5e-3, I=1.0):
+ROTOR_KM, ROTOR_MASS, ROTOR_GAP, ROTOR_BIAS = 1.78e-4, 75.0, 1.5e-3, 1.0  # Table 6
+
+
+def rotor_pair(Km=ROTOR_KM, Mr=ROTOR_MASS, x0=ROTOR_GAP, I=ROTOR_BIAS):
     a21, b2 = 4 * Km * I**2 / (Mr * x0**3), 4 * Km * I / (Mr * x0**2)
     return np.array([[0, 1], [a21, 0]]), np.array([[0], [b2]]), np.array([[1.0, 0]])
 
@@ -386,6 +390,35 @@ def test_cvode_run_of_a_linear_beam_loop_is_the_sampled_recursion(write_model, n
     computed = result[dict(EXAMPLE_SIGNALS)[stem]]
     error = np.abs(computed - expected[::every]).max() / np.abs(expected).max()
     assert error < 1e-6, error  # CVODE's rtol 1e-10, amplified by the unstable plants
+
+
+def rotor_loop_positions(x0: float, compensator, samples: int, limit: float = 0.5):
+    """dx(k Ts) of the nonlinear pair under the limited first-order compensator, by scipy
+    between samples with dI held; the first update at Ts from zero histories."""
+    (a1,), (b0, b1) = compensator
+
+    def rhs(_, x, dI):
+        dx, dv = x
+        toward = (ROTOR_BIAS + dI)**2 / (ROTOR_GAP - dx)**2
+        away = (ROTOR_BIAS - dI)**2 / (ROTOR_GAP + dx)**2
+        return [dv, ROTOR_KM * (toward - away) / ROTOR_MASS]
+    x, dI, e_before, positions = [x0, 0.0], 0.0, 0.0, [x0]
+    for _ in range(samples):
+        x = solve_ivp(rhs, (0, TS), x, args=(dI,), method="DOP853", rtol=1e-12,
+                      atol=[1e-16, 1e-14]).y[:, -1]
+        e = -x[0]
+        dI, e_before = float(np.clip(-a1 * dI + b0 * e + b1 * e_before, -limit, limit)), e
+        positions.append(x[0])
+    return np.array(positions)
+
+
+def test_cvode_run_of_the_rotor_loop_is_scipy_between_samples():
+    """The first 0.2 s, with the current limit active at the start."""
+    result = simulate(EXAMPLES / "maglev" / "rotor_pair_3khz.yaml", stop_time=0.2)
+    expected = rotor_loop_positions(3e-4, example_coefficients("rotor_pair_3khz", "ctrl", 1), 600)
+    assert np.abs(result.dI).max() == pytest.approx(0.5)
+    error = np.abs(result.dx - expected[::3]).max() / 3e-4
+    assert error < 1e-6, error
 
 
 @pytest.mark.parametrize("stem,inp,out,zeros,poles,gain", [

@@ -81,8 +81,9 @@ def importable_copy(workdir: Path) -> tuple[Path, dict[str, str]]:
         (namespace / name).symlink_to(copy / folder, target_is_directory=True)
     env = dict(os.environ, PYTHONPATH=str(workdir / "path"),
                DYNCO_CACHE_DIR=str(workdir / "cache"))
-    probe = subprocess.run([sys.executable, "-c", "import dynco.compiler; print(dynco.compiler.__file__)"],
-                           capture_output=True, text=True, env=env, cwd=copy)
+    where = "import dynco.compiler; print(dynco.compiler.__file__)"
+    probe = subprocess.run([sys.executable, "-c", where], capture_output=True, text=True,
+                           env=env, cwd=copy)
     if not probe.stdout.strip().startswith(str(workdir)):
         sys.exit(f"the copy does not shadow the installed dynco: {probe.stdout}{probe.stderr}")
     return copy, env
