@@ -3,6 +3,8 @@ exponential of the textbook quarter-car equations, and the symmetry of a straigh
 from __future__ import annotations
 
 import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from dynco.compiler import simulate
@@ -41,7 +43,36 @@ def test_straight_drive_stays_straight():
     assert res.Fz_front_left.max() > 1.5 * res.Fz_front_left[0]  # the obstacle is felt
 
 
+def single_track_lane_change(times):
+    """y and yaw rate of the linear single-track model with the full vehicle's masses,
+    static axle loads, slips (v_eps), tyre lags and sine steering (scipy)."""
+    g, corner, m_b, l_f, l_r = 9.81, 22.0 + 20.0, 1350.0, 1.15, 1.55
+    mass = m_b + 4 * corner
+    yaw_inertia = 2300 + 4 * corner * 0.775**2 + 2 * corner * (l_f**2 + l_r**2) + 4 * 0.8
+    front = 10 * (m_b * g * l_r / (l_f + l_r) + 2 * corner * g)   # C_y Fz per axle
+    rear = 10 * (m_b * g * l_f / (l_f + l_r) + 2 * corner * g)
+    vx, v_eps, sigma = 20.0, 0.5, 0.4
+
+    def rhs(t, state):
+        vy, r, yaw, _, f_front, f_rear = state
+        steer = 0.025 * np.sin(2 * np.pi * (t - 1) / 2.5) if 1 < t < 3.5 else 0.0
+        slip_front = (vx * steer - vy - l_f * r) / (vx + v_eps)
+        slip_rear = -(vy - l_r * r) / (vx + v_eps)
+        lag = (vx + v_eps) / sigma
+        return [(f_front + f_rear) / mass - vx * r, (l_f * f_front - l_r * f_rear) / yaw_inertia,
+                r, vx * np.sin(yaw) + vy * np.cos(yaw),
+                lag * (front * slip_front - f_front), lag * (rear * slip_rear - f_rear)]
+    done = solve_ivp(rhs, (0, times[-1]), np.zeros(6), method="DOP853", t_eval=times,
+                     rtol=1e-10, atol=1e-10, max_step=1e-2)
+    return done.y[3], done.y[1]
+
+
 def test_lane_change_moves_one_lane_over():
     res = simulate(EXAMPLES / "vehicle" / "lane_change.yaml")
-    assert 3.0 < res.y[-1] < 4.5
+    y, yaw_rate = single_track_lane_change(res.time)
+    # the single-track model has no roll, no load transfer and no roll rate in the
+    # wheel-centre slips: 3.50 m against the full model's 3.67 m, 6 % of the yaw rate
+    assert res.y[-1] == pytest.approx(y[-1], rel=0.06)
+    assert np.abs(res.yaw_rate - yaw_rate).max() < 0.07 * np.abs(yaw_rate).max()
+    assert res.y[-1] == pytest.approx(3.67294, abs=1e-4)  # regression: rtol 1e-10 gives 3.672944
     assert abs(res.yaw_rate[-1]) < 1e-3
