@@ -41,9 +41,16 @@ def test_partial_implicit_euler_at_1ms_follows_the_cvode_lane_change(tmp_path):
     # yaw rate and halves with h (0.5 ms: 1.9 mm), so it is the method's O(h) error; the
     # bounds leave a factor of about 2.5 over it.
     for name, bound in (("y", 1e-2), ("yaw_rate", 1e-3), ("roll", 4e-4)):
-        expected = np.interp(loop.time, reference.time, reference[name])
-        assert np.abs(loop[name] - expected).max() < bound, name
+        assert deviation(loop, reference, name) < bound, name
     assert 3.0 < loop.y[-1] < 4.5
+    half_step = run_host(build_embedded(REALTIME, tmp_path / "half", measure=False, dt=5e-4))
+    for name in ("y", "yaw_rate"):
+        ratio = deviation(loop, reference, name) / deviation(half_step, reference, name)
+        assert ratio == pytest.approx(2, abs=0.05), name  # measured: 2.001
+
+
+def deviation(loop, reference, name: str) -> float:
+    return np.abs(loop[name] - np.interp(loop.time, reference.time, reference[name])).max()
 
 
 @pytest.mark.parametrize("method", ["rk4", "implicit-euler"])
