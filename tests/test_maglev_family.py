@@ -275,11 +275,11 @@ def test_vehicle_linearisation_and_modal_poles():
     computed = plant_jacobian(MODELS / "maglev" / "vehicle.yaml")
     A, _, _ = Vehicle.full()
     np.testing.assert_allclose(computed, A, rtol=1e-9, atol=1e-6)
-    growing = np.sort(np.linalg.eigvals(A).real)[-3:]
+    growing = np.sort(np.linalg.eigvals(computed).real)[-3:]
     expected = sorted(math.sqrt(Vehicle.cz / m) for m in Vehicle.modal_mass.values())
     np.testing.assert_allclose(growing, expected, rtol=1e-9)
     assert growing[0] == pytest.approx(math.sqrt(2 * G / Vehicle.z0), rel=1e-9)  # heave
-    assert Vehicle.z0 == pytest.approx(4.832e-3, abs=1e-6)
+    assert 2 * G / growing[0]**2 == pytest.approx(4.832e-3, abs=1e-6)  # the model's z0
 
 
 # --- the sampled designs ----------------------------------------------------------------
@@ -347,7 +347,8 @@ def test_cvode_and_embedded_loop_agree(stem, signal, tmp_path):
     integration error: rk4's at h = Ts/10, with h |lambda| <= 0.02 for the fastest pole
     (the -250 coil or the -600 compensator design pole) about 1e-8 of the transient, and
     CVODE's at rtol 1e-10. 1e-5 of the transient leaves room for the unstable plants'
-    amplification of both between samples."""
+    amplification of both between samples. The tests above check the CVODE runs of the
+    beam and rotor loops against references computed without dynco."""
     example = EXAMPLES / "maglev" / f"{stem}.yaml"
     reference = simulate(example)
     loop = embedded_run(example, tmp_path / "loop")
