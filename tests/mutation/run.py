@@ -37,7 +37,7 @@ MUTATIONS = (
     Mutation("discrete states left out of the unit tables",
              "flat.outputs,\n              *(clock.states for clock in flat.discrete))",
              "flat.outputs)",
-             ("tests/test_units.py", "tests/test_discrete.py")),
+             ("tests/test_units.py",)),
     Mutation("expression length limit off by one",
              "if len(text) > MAX_LENGTH:", "if len(text) >= MAX_LENGTH:",
              ("tests/test_expr.py",)),
@@ -47,7 +47,7 @@ MUTATIONS = (
     Mutation("auto-Lyapunov decay rate takes max for min",
              "c = float(np.min(scipy.linalg.eigh(np.eye(len(A)), P, eigvals_only=True)))",
              "c = float(np.max(scipy.linalg.eigh(np.eye(len(A)), P, eigvals_only=True)))",
-             ("tests/test_analysis.py", "tests/test_analysis_certificates.py")),
+             ("tests/test_analysis_certificates.py",)),
     Mutation("linearly implicit step becomes explicit Euler",
              "delta[implicit[i]] = block[i];", "(void)block;",
              ("tests/test_embedded.py",)),
@@ -89,12 +89,17 @@ def importable_copy(workdir: Path) -> tuple[Path, dict[str, str]]:
     return copy, env
 
 
-def tests_fail(copy: Path, env: dict[str, str], tests: tuple[str, ...]) -> bool:
-    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
-                           *tests], cwd=copy, env=env, capture_output=True, text=True)
+def first_failure(copy: Path, env: dict[str, str], tests: tuple[str, ...]) -> str | None:
+    """The id of the first failing test, None if all pass."""
+    done = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-rf", "-p",
+                           "no:cacheprovider", *tests], cwd=copy, env=env, capture_output=True,
+                          text=True)
     if done.returncode not in (0, 1):
         sys.exit(f"pytest could not run {tests}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
-    return done.returncode == 1
+    if done.returncode == 0:
+        return None
+    return next(line.removeprefix("FAILED ").split(" - ")[0] for line in done.stdout.splitlines()
+                if line.startswith("FAILED "))
 
 
 def main() -> int:
@@ -102,19 +107,20 @@ def main() -> int:
         copy, env = importable_copy(Path(tmp))
         targets = [locate(copy, m.snippet) for m in MUTATIONS]
         every_test = tuple(sorted({t for m in MUTATIONS for t in m.tests}))
-        if tests_fail(copy, env, every_test):
-            sys.exit("the focused tests fail without any planted bug")
+        failing = first_failure(copy, env, every_test)
+        if failing:
+            sys.exit(f"{failing} fails without any planted bug")
         caught = 0
         for mutation, path in zip(MUTATIONS, targets):
             original = path.read_text()
             path.write_text(original.replace(mutation.snippet, mutation.replacement))
             try:
-                hit = tests_fail(copy, env, mutation.tests)
+                failing = first_failure(copy, env, mutation.tests)
             finally:
                 path.write_text(original)
-            caught += hit
-            print(f"{'caught' if hit else 'MISSED'}  {mutation.name}  "
-                  f"({path.relative_to(copy)}; {' '.join(mutation.tests)})", flush=True)
+            caught += failing is not None
+            verdict = f"caught by {failing}" if failing else f"MISSED by {' '.join(mutation.tests)}"
+            print(f"{mutation.name} ({path.relative_to(copy)}): {verdict}", flush=True)
         print(f"score: {caught}/{len(MUTATIONS)} planted bugs caught")
         return 0 if caught == len(MUTATIONS) else 1
 
