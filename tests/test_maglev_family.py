@@ -393,33 +393,88 @@ def test_cvode_run_of_a_linear_beam_loop_is_the_sampled_recursion(write_model, n
     assert error < 1e-6, error  # CVODE's rtol 1e-10, amplified by the unstable plants
 
 
-def rotor_loop_positions(x0: float, compensator, samples: int, limit: float = 0.5):
-    """dx(k Ts) of the nonlinear pair under the limited first-order compensator, by scipy
-    between samples with dI held; the first update at Ts from zero histories."""
-    (a1,), (b0, b1) = compensator
+class Compensator:
+    """u(k) = -sum a_i u(k-i) + sum b_i e(k-i), limited to +-limit, from zero histories."""
 
-    def rhs(_, x, dI):
-        dx, dv = x
-        toward = (ROTOR_BIAS + dI)**2 / (ROTOR_GAP - dx)**2
-        away = (ROTOR_BIAS - dI)**2 / (ROTOR_GAP + dx)**2
-        return [dv, ROTOR_KM * (toward - away) / ROTOR_MASS]
-    x, dI, e_before, positions = [x0, 0.0], 0.0, 0.0, [x0]
+    def __init__(self, coefficients, limit: float = math.inf):
+        self.a, self.b = coefficients
+        self.limit = limit
+        self.past_u, self.past_e = [0.0] * len(self.a), [0.0] * (len(self.b) - 1)
+
+    def step(self, e: float) -> float:
+        u = -np.dot(self.a, self.past_u) + self.b[0] * e + np.dot(self.b[1:], self.past_e)
+        u = float(np.clip(u, -self.limit, self.limit))
+        self.past_u, self.past_e = [u, *self.past_u[:-1]], [e, *self.past_e[:-1]]
+        return u
+
+
+def held_input_run(rhs, x0, hold, update, samples: int, atol) -> np.ndarray:
+    """The states at k Ts, k = 0..samples: scipy between samples with the input `hold`
+    held; at every sample from Ts on, update(x) gives the next one."""
+    x, states = np.asarray(x0, float), [np.asarray(x0, float)]
     for _ in range(samples):
-        x = solve_ivp(rhs, (0, TS), x, args=(dI,), method="DOP853", rtol=1e-12,
-                      atol=[1e-16, 1e-14]).y[:, -1]
-        e = -x[0]
-        dI, e_before = float(np.clip(-a1 * dI + b0 * e + b1 * e_before, -limit, limit)), e
-        positions.append(x[0])
-    return np.array(positions)
+        x = solve_ivp(rhs, (0, TS), x, args=(hold,), method="DOP853", rtol=1e-12,
+                      atol=atol).y[:, -1]
+        hold = update(x)
+        states.append(x)
+    return np.array(states)
+
+
+def rotor_pair_rhs(_, x, dI):
+    dx, dv = x
+    toward = (ROTOR_BIAS + dI)**2 / (ROTOR_GAP - dx)**2
+    away = (ROTOR_BIAS - dI)**2 / (ROTOR_GAP + dx)**2
+    return [dv, ROTOR_KM * (toward - away) / ROTOR_MASS]
 
 
 def test_cvode_run_of_the_rotor_loop_is_scipy_between_samples():
     """The first 0.2 s, with the current limit active at the start."""
     result = simulate(EXAMPLES / "maglev" / "rotor_pair_3khz.yaml", stop_time=0.2)
-    expected = rotor_loop_positions(3e-4, example_coefficients("rotor_pair_3khz", "ctrl", 1), 600)
+    ctrl = Compensator(example_coefficients("rotor_pair_3khz", "ctrl", 1), limit=0.5)
+    states = held_input_run(rotor_pair_rhs, [3e-4, 0], 0.0, lambda x: ctrl.step(-x[0]), 600,
+                            atol=[1e-16, 1e-14])
     assert np.abs(result.dI).max() == pytest.approx(0.5)
-    error = np.abs(result.dx - expected[::3]).max() / 3e-4
+    error = np.abs(result.dx - states[::3, 0]).max() / 3e-4
     assert error < 1e-6, error
+
+
+def vehicle_gaps(x):
+    z, th, ph = x[0], x[2], x[4]
+    return Vehicle.signs @ np.array([z, Vehicle.lx * th, Vehicle.ly * ph])
+
+
+def vehicle_with_load_rhs(load, at):
+    """vehicle.yaml's equations, a load `load` (N) pressing down at `at` = (x, y)."""
+    V = Vehicle
+
+    def rhs(_, x, volts):
+        currents = x[6:]
+        forces = K1 * (currents / vehicle_gaps(x))**2
+        lift, pitch, roll = V.signs.T @ forces
+        return [x[1], G + (load - lift) / V.M, x[3], (at[0] * load - V.lx * pitch) / V.Iyy,
+                x[5], (at[1] * load - V.ly * roll) / V.Ixx, *(V.pole * (volts / V.R - currents))]
+    return rhs
+
+
+def test_cvode_run_of_the_vehicle_loop_is_scipy_between_samples():
+    """The first 0.3 s of vehicle_levitation_3khz: the modal compensators on the four gaps
+    (vehicle_controller.yaml: zref, the bias Ve0 = 17.1 V, the 55 V supply)."""
+    zref, bias, supply = 4.8321036e-3, 17.1, 55.0
+    modes = [Compensator(vehicle_coefficients(mode)) for mode in ("heave", "pitch", "roll")]
+
+    def control(x):
+        modal = Vehicle.signs.T @ vehicle_gaps(x) / 4 - [zref, 0, 0]
+        volts = Vehicle.signs @ [mode.step(-y) for mode, y in zip(modes, modal)]
+        return np.clip(bias + volts, -supply, supply)
+    start = [Vehicle.z0, 0, 0, 0, 0, 0, *[Vehicle.i0] * 4]
+    states = held_input_run(vehicle_with_load_rhs(98.1, (0.15, 0.1)), start, np.full(4, bias),
+                            control, 900, atol=[1e-16, 1e-14] * 3 + [1e-13] * 4)
+    result = simulate(EXAMPLES / "maglev" / "vehicle_levitation_3khz.yaml", stop_time=0.3)
+    gaps = np.array([vehicle_gaps(x) for x in states[::3]])
+    for k in range(4):
+        computed = result[f"z{k + 1}"]
+        error = np.abs(computed - gaps[:, k]).max() / np.abs(computed - computed[0]).max()
+        assert error < 1e-6, (k, error)
 
 
 @pytest.mark.parametrize("stem,inp,out,zeros,poles,gain", [
