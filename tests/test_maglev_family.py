@@ -347,8 +347,8 @@ def test_cvode_and_embedded_loop_agree(stem, signal, tmp_path):
     integration error: rk4's at h = Ts/10, with h |lambda| <= 0.02 for the fastest pole
     (the -250 coil or the -600 compensator design pole) about 1e-8 of the transient, and
     CVODE's at rtol 1e-10. 1e-5 of the transient leaves room for the unstable plants'
-    amplification of both between samples. The tests above check the CVODE runs of the
-    beam and rotor loops against references computed without dynco."""
+    amplification of both between samples. The tests above check every loop's CVODE run
+    against a reference computed without dynco."""
     example = EXAMPLES / "maglev" / f"{stem}.yaml"
     reference = simulate(example)
     loop = embedded_run(example, tmp_path / "loop")
