@@ -11,7 +11,7 @@ import pytest
 from dynco.compiler.build import runtime_dir
 from dynco.compiler.targets.embedded.build import build_embedded
 from tests.conftest import REPO
-from tests.test_embedded import COUNTED
+from tests.integration.test_embedded import COUNTED
 
 CXX = shutil.which("c++") or shutil.which("g++")
 pytestmark = pytest.mark.skipif(CXX is None, reason="needs C++ for the counting number type")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from dynco.compiler import simulate
-from tests.test_mechanics_kane import planar_chain_dynco
+from tests.unit.features.multibody.test_mechanics_kane import planar_chain_dynco
 
 RTOL = 1e-12
 INERTIA = np.diag([1.0, 2.0, 3.0])

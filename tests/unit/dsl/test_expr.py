@@ -397,7 +397,7 @@ def test_evaluate_constant_rejects(value: object) -> None:
 # --- no dynamic evaluation anywhere ----------------------------------------------------------
 
 def test_parser_source_never_evaluates_text() -> None:
-    source = (pathlib.Path(__file__).parents[1] / "dsl" / "expr.py").read_text()
+    source = (pathlib.Path(__file__).parents[3] / "dsl" / "expr.py").read_text()
     called = set(re.findall(r"(\w+)\s*\(", source))
     assert not called & {"eval", "exec", "sympify", "parse_expr", "S", "__import__", "getattr"}
     assert not re.search(r"(?<![\w.])compile\s*\(", source)  # re.compile is fine

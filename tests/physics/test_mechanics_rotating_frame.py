@@ -9,7 +9,7 @@ from sympy.physics import mechanics as me
 from dynco.compiler import simulate
 from dynco.dsl import load_model_file
 from tests.multibody_helpers import close, evaluate_mass_system
-from tests.test_mechanics_kane import RNG, kane_numeric
+from tests.unit.features.multibody.test_mechanics_kane import RNG, kane_numeric
 
 M_BEAD, J_ROD, I_BEAD = 0.3, 0.05, 1e-4
 

@@ -14,7 +14,7 @@ from dynco.compiler.targets.embedded.build import build_embedded
 from dynco.compiler.phases.flatten.blocks import block_matrices
 from dynco.dsl.source import DyncoError
 from dynco.dsl import load_model_file
-from tests.test_discrete import sampled_p_loop
+from tests.integration.test_discrete import sampled_p_loop
 
 STEPS = """
 model: Steps

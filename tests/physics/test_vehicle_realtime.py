@@ -11,7 +11,7 @@ from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
 from dynco.compiler.targets.embedded.build import build_embedded
 from tests.conftest import EXAMPLES, MODELS
-from tests.test_embedded import FORBIDDEN, _compile
+from tests.integration.test_embedded import FORBIDDEN, _compile
 
 REALTIME = EXAMPLES / "vehicle" / "lane_change_realtime.yaml"
 

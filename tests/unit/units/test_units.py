@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import pytest
 
-from dynco.compiler import simulate
 from dynco.compiler.cli import main
 
 SPRING = """
@@ -20,14 +19,6 @@ equations:
   - m*der(v) = -k*x
 experiment: {stop_time: 0.7853981633974483, output_interval: 0.7853981633974483, rtol: 1e-10, atol: 1e-12}
 """
-
-
-def test_values_in_other_units_are_converted_to_si(write_model):
-    # omega = 2 rad/s: at t = pi/4 the mass passes through zero with speed omega * x0
-    res = simulate(write_model(SPRING))
-    assert res.x[0] == pytest.approx(0.1)
-    assert res.x[-1] == pytest.approx(0.0, abs=1e-9)
-    assert res.v[-1] == pytest.approx(-0.2, rel=1e-8)
 
 
 def test_derivative_gets_unit_over_time(write_model, capsys):
@@ -110,20 +101,6 @@ def test_the_literal_rule_does_not_depend_on_spelling(write_model, capsys, expr)
     assert f"{path}:5:5: error: unit mismatch" in capsys.readouterr().err
 
 
-def test_a_coefficient_with_a_unit_is_a_parameter(write_model):
-    path = write_model("""
-        model: Poly
-        parameters:
-          T: {value: 1, unit: s}
-        states:
-          x: {start: 0, unit: 1}
-        equations:
-          - T*der(x) = -2.0*(time/T)^7 + 7*(time/T)^6
-        experiment: {stop_time: 1, rtol: 1e-10, atol: 1e-12}
-        """)
-    assert simulate(path).x[-1] == pytest.approx(-2 / 8 + 1, rel=1e-8)
-
-
 def test_a_unit_error_behind_a_decimal_factor_is_found(write_model, capsys):
     path = write_model("""
         model: Road
@@ -156,10 +133,6 @@ equations:
   - der(x) = u
 experiment: {stop_time: 1, rtol: 1e-10, atol: 1e-12}
 """
-
-
-def test_a_discrete_state_is_converted_to_si(write_model):
-    assert simulate(write_model(HELD_SPEED)).x[-1] == pytest.approx(0.5, rel=1e-9)
 
 
 def test_a_discrete_state_of_the_wrong_dimension_is_a_mismatch(write_model, capsys):

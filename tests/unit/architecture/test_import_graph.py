@@ -9,7 +9,7 @@ from pathlib import Path
 
 import networkx as nx
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[3]
 PACKAGES = {"dynco.dsl": ROOT / "dsl", "dynco.compiler": ROOT / "compiler",
             "dynco.features": ROOT / "features"}
 
