@@ -8,15 +8,21 @@ PY      := $(VENV)/bin/python
 DEMO    := build/demo
 APT_PACKAGES := libsundials-dev gcc-arm-none-eabi
 
-.PHONY: demo test test-all mutation bench setup system-packages clean
+.PHONY: demo test test-unit test-all mutation bench setup system-packages clean
 
 demo: setup
 	$(VENV)/bin/dynco simulate examples/hydraulic/cascade_polynomial.yaml \
 	    --output $(DEMO)/cascade_polynomial.csv --plot $(DEMO)/cascade_polynomial.png
 	@echo "plot: $(DEMO)/cascade_polynomial.png"
 
+# Tests by layer (docs/architecture.md): tests/unit needs no C compiler, tests/integration
+# builds and runs generated C, tests/physics reproduces papers. `make test` is what CI runs
+# (.ci/run): every layer, without the cases marked slow; `make test-all` adds them.
 test: setup
 	$(PY) -m pytest -q
+
+test-unit: $(VENV)/.installed
+	$(PY) -m pytest -q tests/unit
 
 test-all: setup
 	$(PY) -m pytest -q -m ""
