@@ -8,7 +8,7 @@ PY      := $(VENV)/bin/python
 DEMO    := build/demo
 APT_PACKAGES := libsundials-dev gcc-arm-none-eabi
 
-.PHONY: demo test test-all bench setup system-packages clean
+.PHONY: demo test test-all fuzz bench setup system-packages clean
 
 demo: setup
 	$(VENV)/bin/dynco simulate examples/hydraulic/cascade_polynomial.yaml \
@@ -20,6 +20,11 @@ test: setup
 
 test-all: setup
 	$(PY) -m pytest -q -m ""
+
+# The long fuzz run (issue 14): N mutated model files, counts by outcome and cause.
+N ?= 10000
+fuzz: setup
+	$(PY) -m tests.fuzz.run -n $(N)
 
 bench: setup
 	$(PY) benchmarks/hydraulic_vs_peers.py
