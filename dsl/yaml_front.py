@@ -5,7 +5,6 @@ import difflib
 from pathlib import Path
 
 import sympy
-import yaml
 from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
@@ -17,6 +16,7 @@ from dynco.dsl.linear_blocks import read_blocks
 from dynco.dsl.multibody_yaml import read_multibody_section
 from dynco.dsl.resolve import Resolution, resolve_component
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.dsl.yaml_guard import compose_file
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
@@ -56,19 +56,7 @@ class _Reader:
 
 
 def _compose(path: Path) -> MappingNode:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DyncoError(f"cannot read model file: {exc}", SourceLoc(str(path))) from None
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        loc = SourceLoc(str(path), mark.line + 1, mark.column + 1) if mark else SourceLoc(str(path))
-        raise DyncoError(f"YAML syntax error: {exc.problem or exc.context}", loc,
-                         "check indentation, colons and quoting around this place") from None
-    except yaml.YAMLError as exc:
-        raise DyncoError(f"YAML error: {exc}", SourceLoc(str(path))) from None
+    root = compose_file(path)
     if not isinstance(root, MappingNode):
         raise DyncoError("a model file must be a mapping with a `model:` key",
                          _loc(str(path), root) if root else SourceLoc(str(path), 1, 1))

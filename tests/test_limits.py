@@ -1,0 +1,80 @@
+"""Regression tests for the crashes and hangs the fuzz harness found (issue 14): each input
+is now a located error, found before any expensive work."""
+from __future__ import annotations
+
+import re
+import time
+
+import pytest
+
+from dynco.compiler.cli import main
+from tests.test_errors import GOOD
+
+TANK = GOOD.lstrip("\n")
+
+
+def _aliased(levels: int, width: int) -> str:
+    """A flow list whose anchors multiply: width**levels leaves from a few hundred bytes."""
+    items = [f"&a0 [{', '.join(['1'] * width)}]"]
+    items += [f"&a{k} [{', '.join([f'*a{k - 1}'] * width)}]" for k in range(1, levels)]
+    return "[" + ", ".join(items) + "]"
+
+
+def _block(a: str) -> str:
+    return ("model: Big\ninputs:\n  u: {value: 0}\nblocks:\n  G:\n"
+            f"    ss: {{A: {a}, B: [1], C: [1], D: 0}}\n    input: u\n    output: y\n")
+
+
+# (case, file bytes, line, column or None, message fragment)
+CASES = [
+    ("deep nesting", f"model: X\ndoc: {'[' * 5000}1{']' * 5000}\n", 2, 37,
+     "nested more than 32 deep"),
+    ("python tag", "model: X\ndoc: !!python/object/apply:os.system ['true']\n", 2, 6,
+     "YAML tags such as 'tag:yaml.org,2002:python/object/apply:os.system'"),
+    ("int tag", TANK.replace("value: 2.0", "value: !!int 0x7fffffff q"), 3, 14, "YAML tags"),
+    ("bool tag", TANK.replace("value: 2.0", "value: !!bool yes 1e-6"),
+     3, 14, "YAML tags"),
+    ("timestamp tag", "model: X\ndoc: !!timestamp its derivative\n", 2, 6, "YAML tags"),
+    ("binary tag", "model: X\ndoc: !!binary '%%%'\n", 2, 6, "YAML tags"),
+    ("tag on a mapping", "model: X\nparameters: !!map {}\n", 2, 13, "YAML tags"),
+    ("huge YAML integer", TANK.replace("value: 2.0", "value: " + "9" * 5000), 3, 14,
+     "a number may have at most 400"),
+    ("alias bomb", f"model: X\ndoc: {_aliased(8, 10)}\n", 2, None,
+     "with its aliases expanded, this value holds more than 2000000 characters"),
+    ("alias-amplified ss block",
+     _block(f"[&r [{', '.join(['0'] * 3000)}], {', '.join(['*r'] * 2999)}]"), 6, None,
+     "aliases expanded"),
+    ("file too big", "model: X\ndoc: " + "x " * 600_000 + "\n", 1, 1,
+     "more than 1000000 bytes, the limit for a model file"),
+    ("long value", "model: X\ndoc: '" + "x" * 100_001 + "'\n", 2, 6,
+     "a value may have at most 100000"),
+    ("invalid UTF-8", b"model: X\ndoc: \xc3\xa9t\xff\n", 2, 8, "not valid UTF-8: byte 0xff"),
+    ("truncated UTF-8", "model: X\ndoc: é\n".encode()[:-2] + b"\n", 2, 6,
+     "not valid UTF-8: byte 0xc3"),
+    ("control character", "model: X\ndoc: ab\x01c\n", 2, 8, "character U+0001"),
+]
+
+
+def _check(tmp_path, data: str | bytes, capsys) -> tuple[str, int, str, float]:
+    path = tmp_path / "model.yaml"
+    path.write_bytes(data.encode() if isinstance(data, str) else data)
+    began = time.monotonic()
+    status = main(["check", str(path)])
+    return str(path), status, capsys.readouterr().err, time.monotonic() - began
+
+
+@pytest.mark.parametrize("case,data,line,col,fragment", CASES, ids=[c[0] for c in CASES])
+def test_limit_is_a_located_error(case, data, line, col, fragment, tmp_path, capsys):
+    path, status, err, seconds = _check(tmp_path, data, capsys)
+    assert status == 2, err
+    column = str(col) if col else r"\d+"
+    assert re.match(rf"{re.escape(path)}:{line}:{column}: error: ", err), err
+    assert fragment in err, err
+    assert seconds < 5, f"{case} took {seconds:.1f} s"
+
+
+def test_dates_stay_text(tmp_path, capsys):
+    """PyYAML would construct `2001-13-45` as a timestamp and fail; dynco reads it as text."""
+    _, status, err, _ = _check(tmp_path, TANK.replace("model: Tank", "model: Tank\ndoc: 2001-13-45"),
+                               capsys)
+    assert status == 0, err
