@@ -18,6 +18,7 @@ import sympy
 from dynco.compiler.flatten import FlatModel
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.dsl.unit_grammar import canonical_unit
 
 Dim = tuple[tuple[str, Fraction], ...]
 """A dimension: sorted (base dimension, exponent) pairs; () is dimensionless."""
@@ -68,13 +69,14 @@ def check_units(flat: FlatModel) -> FlatModel:
 def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
     """The dimension of a unit string and its factor to coherent SI."""
     reg = _registry()
+    pint_text = canonical_unit(text, loc)
     try:
-        quantity = reg.Quantity(1.0, text)
+        quantity = reg.Quantity(1.0, pint_text)
         base = quantity.to_base_units()
     except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError) as exc:
         raise DyncoError(f"unknown unit {text!r}: {exc}", loc,
                          "write units like kg, N*s/m, m^3, Pa, rad/s") from None
-    if reg.Quantity(0.0, text).to_base_units().magnitude != 0:
+    if reg.Quantity(0.0, pint_text).to_base_units().magnitude != 0:
         raise DyncoError(f"unit {text!r} has an offset from SI", loc, "use K instead")
     dim = tuple(sorted((name, Fraction(exp).limit_denominator(1000))
                        for name, exp in quantity.dimensionality.items() if exp))

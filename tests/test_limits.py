@@ -53,6 +53,18 @@ CASES = [
      "not valid UTF-8: byte 0xc3"),
     ("control character", "model: X\ndoc: ab\x01c\n", 2, 8, "character U+0001"),
 ]
+# (unit of A, message fragment); the error points at the declaration of A
+UNITS = [
+    ("m/s^", "an exponent is missing"),
+    ("m/(s))", "')' does not continue the unit"),
+    ("0^-1", "expected a unit name, found '0'"),
+    ("m^9^9^9", "an exponent cannot be raised to a power again"),
+    ("m^2^2^2^2^2^2^99", "an exponent cannot be raised to a power again"),
+    ("m^99", "at most 12 in size, not 99"),
+    ("m/(", "a unit name is missing at the end"),
+]
+CASES += [(f"unit {unit}", TANK.replace("unit: m^2}", f"unit: '{unit}'}}"), 3, 3, fragment)
+          for unit, fragment in UNITS]
 
 
 def _check(tmp_path, data: str | bytes, capsys) -> tuple[str, int, str, float]:
