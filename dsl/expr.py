@@ -22,6 +22,7 @@ from typing import Callable, NoReturn
 import sympy
 from sympy.logic.boolalg import Boolean
 
+from dynco.dsl.limits import MAX_NUMBER_CHARS
 from dynco.dsl.source import DyncoError, SourceLoc
 
 MAX_LENGTH = 20_000
@@ -287,6 +288,9 @@ def _check_name_token(where: SourceLoc, text: str) -> None:
 
 
 def _check_number_token(where: SourceLoc, text: str) -> None:
+    if len(text) > MAX_NUMBER_CHARS:
+        _fail(where, f"this number has {len(text)} characters; a number may have at most "
+              f"{MAX_NUMBER_CHARS}", "a double holds about 17 significant digits")
     if _DECIMAL.fullmatch(text):
         return
     if text[-1] in "jJ":

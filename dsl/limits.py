@@ -17,6 +17,9 @@ and Python refuses to convert integers of more than 4300."""
 MAX_EXPANDED_SIZE = 2_000_000
 """Characters of all values with YAML aliases expanded: a few anchors may otherwise stand for
 gigabytes (an alias-amplified state-space block)."""
+MAX_NAME_CHARS = 64
 MAX_UNIT_CHARS = 100
 MAX_UNIT_NESTING = 8
 MAX_UNIT_EXPONENT = 12
+MAX_BLOCK_ORDER = 32
+"""States of one linear block: its realisation is built and checked symbolically."""

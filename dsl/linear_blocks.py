@@ -20,6 +20,7 @@ import numpy as np
 import sympy
 from yaml.nodes import Node, SequenceNode
 
+from dynco.dsl.limits import MAX_BLOCK_ORDER
 from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -185,6 +186,7 @@ def _state_space(reader: "_Model", parts: dict[str, Node], what: str, loc: Sourc
 def _numbers(reader: "_Model", node: Node, what: str) -> list[float]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of numbers", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER + 1)
     return [reader.number(item, f"a coefficient of {what}") for item in node.value]
 
 
@@ -192,6 +194,7 @@ def _roots(reader: "_Model", node: Node, what: str) -> list[complex]:
     """Real roots are numbers; `[re, im]` is the conjugate pair re +- im j."""
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER)
     roots: list[complex] = []
     for item in node.value:
         if not isinstance(item, SequenceNode):
@@ -208,6 +211,7 @@ def _roots(reader: "_Model", node: Node, what: str) -> list[complex]:
 def _matrix(reader: "_Model", node: Node, what: str) -> list[list[float]]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of rows", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER)
     return [_numbers(reader, row, f"a row of {what}") for row in node.value]
 
 
@@ -221,6 +225,14 @@ def _vector(reader: "_Model", node: Node, what: str, n: int) -> list[float]:
         raise DyncoError(f"{what} has {len(values)} entries, expected {n}", reader.loc(node),
                          "SISO blocks: B is n x 1, C is 1 x n, D a number (n = size of A)")
     return values
+
+
+def _check_order(reader: "_Model", node: SequenceNode, what: str, most: int) -> None:
+    """Before any coefficient is read: realising and discretising a block is cubic in its order."""
+    if len(node.value) > most:
+        raise DyncoError(f"{what} has {len(node.value)} entries, more than a linear block "
+                         f"needs: a block may have at most {MAX_BLOCK_ORDER} states",
+                         reader.loc(node), "split it into blocks in series")
 
 
 def _strip_leading_zeros(coefficients: list[float]) -> list[float]:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import re
 
+from dynco.dsl.limits import MAX_NAME_CHARS
 from dynco.dsl.source import DyncoError, SourceLoc
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
@@ -67,6 +68,7 @@ GENERATED_PREFIXES = ("dy_", "dynco", "DY_", "DYNCO")
 
 def check_identifier(name: str, loc: SourceLoc, what: str) -> None:
     """Raise a located error unless `name` may name a model element."""
+    check_length(name, loc, what)
     if not isinstance(name, str) or not IDENTIFIER.match(name):
         raise DyncoError(
             f"{what} name {name!r} is not a valid identifier", loc,
@@ -91,6 +93,7 @@ def check_identifier(name: str, loc: SourceLoc, what: str) -> None:
 
 def check_model_name(name: str, loc: SourceLoc) -> None:
     """Raise a located error unless `name` may name a model (its C file stem is free)."""
+    check_length(name, loc, "model")
     if not isinstance(name, str) or not IDENTIFIER.match(name):
         raise DyncoError(f"model name {name!r} is not a valid identifier", loc,
                          "use letters, digits and underscores, starting with a letter")
@@ -103,6 +106,13 @@ def check_model_name(name: str, loc: SourceLoc) -> None:
     if stem in C_STANDARD_HEADERS:
         raise DyncoError(f"model name {name!r} would generate {stem}.h, which shadows the C "
                          "standard header of that name", loc, f"rename it, e.g. {name}Model")
+
+
+def check_length(name: object, loc: SourceLoc, what: str) -> None:
+    """Names become C identifiers and file names, whose length is bounded."""
+    if isinstance(name, str) and len(name) > MAX_NAME_CHARS:
+        raise DyncoError(f"this {what} name has {len(name)} characters; a name may have at "
+                         f"most {MAX_NAME_CHARS}", loc, "choose a shorter name")
 
 
 def c_stem(model_name: str) -> str:

@@ -20,6 +20,11 @@ def _aliased(levels: int, width: int) -> str:
     return "[" + ", ".join(items) + "]"
 
 
+def _square(n: int) -> str:
+    row = "[" + ", ".join(["0"] * n) + "]"
+    return "[" + ", ".join([row] * n) + "]"
+
+
 def _block(a: str) -> str:
     return ("model: Big\ninputs:\n  u: {value: 0}\nblocks:\n  G:\n"
             f"    ss: {{A: {a}, B: [1], C: [1], D: 0}}\n    input: u\n    output: y\n")
@@ -39,11 +44,14 @@ CASES = [
     ("tag on a mapping", "model: X\nparameters: !!map {}\n", 2, 13, "YAML tags"),
     ("huge YAML integer", TANK.replace("value: 2.0", "value: " + "9" * 5000), 3, 14,
      "a number may have at most 400"),
+    ("huge literal in an expression", TANK.replace("-k*sqrt(h)", "-k*sqrt(h)*1" + "0" * 5000),
+     8, 27, "a number may have at most 400"),
     ("alias bomb", f"model: X\ndoc: {_aliased(8, 10)}\n", 2, None,
      "with its aliases expanded, this value holds more than 2000000 characters"),
     ("alias-amplified ss block",
      _block(f"[&r [{', '.join(['0'] * 3000)}], {', '.join(['*r'] * 2999)}]"), 6, None,
      "aliases expanded"),
+    ("ss block too big", _block(_square(33)), 6, 13, "at most 32 states"),
     ("file too big", "model: X\ndoc: " + "x " * 600_000 + "\n", 1, 1,
      "more than 1000000 bytes, the limit for a model file"),
     ("long value", "model: X\ndoc: '" + "x" * 100_001 + "'\n", 2, 6,
@@ -52,6 +60,10 @@ CASES = [
     ("truncated UTF-8", "model: X\ndoc: é\n".encode()[:-2] + b"\n", 2, 6,
      "not valid UTF-8: byte 0xc3"),
     ("control character", "model: X\ndoc: ab\x01c\n", 2, 8, "character U+0001"),
+    ("long model name", TANK.replace("model: Tank", "model: T" + "a" * 299), 1, 8,
+     "this model name has 300 characters; a name may have at most 64"),
+    ("long parameter name", TANK.replace("  k: {", "  k" + "k" * 299 + ": {")
+     .replace("-k*", "-k" + "k" * 299 + "*"), 4, 3, "a name may have at most 64"),
 ]
 # (unit of A, message fragment); the error points at the declaration of A
 UNITS = [
