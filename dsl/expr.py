@@ -125,15 +125,16 @@ def derivatives_in(expr: sympy.Basic) -> set[str]:
     return {call.args[0].name for call in expr.atoms(der)}
 
 
-def parse_expression(text: str, loc: SourceLoc) -> sympy.Basic:
-    """Parse a number-valued expression (sympy.Expr) or a condition (a sympy Boolean)."""
+def parse_expression(text: str, loc: SourceLoc, numeric: bool = False) -> sympy.Basic:
+    """Parse a number-valued expression (sympy.Expr) or, unless `numeric`, a condition (a
+    sympy Boolean)."""
     source = _Source.of(text, loc)
     tokens = _lex(source)
     for tok in tokens:
         if tok.string == "=":
             _fail(source.at(tok.start[1]), "'=' is not allowed in an expression",
                   "'==' compares two values; equations are written lhs = rhs under equations:")
-    return _parse_tokens(source, tokens, numeric=False)
+    return _parse_tokens(source, tokens, numeric)
 
 
 def parse_equation(text: str, loc: SourceLoc) -> tuple[sympy.Expr, sympy.Expr]:

@@ -40,7 +40,7 @@ class _Section:
         if not isinstance(node, SequenceNode) or len(node.value) != 3:
             raise DyncoError(f"{what} must be a list of three expressions [x, y, z]",
                              self.r.loc(node))
-        x, y, z = (self.r.expression(item, what) for item in node.value)
+        x, y, z = (self.r.expression(item, what, numeric=True) for item in node.value)
         return (x, y, z)
 
     def axis(self, node: Node, what: str) -> int:
@@ -117,7 +117,7 @@ class _Section:
                                  "write e.g. [z: psi, y: theta, x: phi]")
             axis_name, axis_node, angle = entries[0]
             rotations.append(mb.Rotation(self.axis(axis_node, what),
-                                         self.r.expression(angle, f"angle in {what}")))
+                                         self.r.expression(angle, f"angle in {what}", numeric=True)))
         return rotations
 
     def bodies(self, system: mb.MultibodyIR, node: Node) -> None:
@@ -130,9 +130,10 @@ class _Section:
                                      "a body needs `mass:` and `inertia:` (about its cg)")
             frame = self.r.text(fields["frame"], "frame") if "frame" in fields else name
             cg = self.vector(fields["cg"], f"cg of body {name}") if "cg" in fields else ZERO
+            mass = self.r.expression(fields["mass"], f"mass of body {name}", numeric=True)
             system.bodies[name] = mb.Body(
-                name, frame, self.r.expression(fields["mass"], f"mass of body {name}"), cg,
-                self.inertia(fields["inertia"], f"inertia of body {name}"), loc)
+                name, frame, mass, cg, self.inertia(fields["inertia"], f"inertia of body {name}"),
+                loc)
 
     def forces(self, system: mb.MultibodyIR, node: Node) -> None:
         if not isinstance(node, SequenceNode):
@@ -172,7 +173,7 @@ class _Section:
                 raise DyncoError("`points:` of a spring-damper is [[xa, ya, za], [xb, yb, zb]]",
                                  self.r.loc(pair))
             points = tuple(self.vector(p, "a point of a spring-damper") for p in pair.value)
-        law = {key: self.r.expression(fields[key], f"{key} of a spring-damper")
+        law = {key: self.r.expression(fields[key], f"{key} of a spring-damper", numeric=True)
                if key in fields else sympy.Integer(0)
                for key in ("stiffness", "damping", "length")}
         return mb.SpringDamper((bodies[0], bodies[1]), (points[0], points[1]), law["stiffness"],

@@ -118,8 +118,8 @@ class _Model:
             raise DyncoError(f"{what} must be an expression, got {node.value!r}", self.loc(node))
         return str(value)
 
-    def expression(self, node: Node, what: str):
-        return parse_expression(self.text(node, what), self.loc(node))
+    def expression(self, node: Node, what: str, numeric: bool = False):
+        return parse_expression(self.text(node, what), self.loc(node), numeric)
 
     def number(self, node: Node, what: str) -> float:
         value = self.scalar(node, what)

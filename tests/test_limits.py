@@ -8,6 +8,7 @@ import time
 import pytest
 
 from dynco.compiler.cli import main
+from tests.conftest import MODELS
 from tests.test_errors import GOOD
 
 TANK = GOOD.lstrip("\n")
@@ -95,6 +96,16 @@ def test_limit_is_a_located_error(case, data, line, col, fragment, tmp_path, cap
     assert re.match(rf"{re.escape(path)}:{line}:{column}: error: ", err), err
     assert fragment in err, err
     assert seconds < 5, f"{case} took {seconds:.1f} s"
+
+
+def test_comparison_in_a_multibody_force_vector(tmp_path, capsys):
+    text = (MODELS / "vehicle/quarter_car.yaml").read_text()
+    assert "force: [0, 0, F_tyre]" in text
+    path, status, err, _ = _check(tmp_path, text.replace("[0, 0, F_tyre]", "[0, 0, F_tyre > 0]"),
+                                  capsys)
+    assert status == 2, err
+    assert re.match(rf"{re.escape(path)}:\d+:\d+: error: a condition cannot be used as a number",
+                    err), err
 
 
 def test_dates_stay_text(tmp_path, capsys):
