@@ -138,8 +138,7 @@ def huge_number(rng: random.Random, data: bytes) -> bytes:
 def long_name(rng: random.Random, data: bytes) -> bytes:
     length = rng.choice([65, 300, 5000, 100000])
     name = b"N" + b"a" * length
-    return _replace_match(rng, data, _KEY, lambda key: key[:len(key) - len(key.lstrip())]
-                          + name if key.strip() else key)
+    return _replace_match(rng, data, _KEY, lambda key: key[:len(key) - len(key.lstrip())] + name)
 
 
 def long_model_name(rng: random.Random, data: bytes) -> bytes:
@@ -154,8 +153,12 @@ def random_unit_string(rng: random.Random, data: bytes) -> bytes:
     return _replace_match(rng, data, _UNIT_VALUE, lambda v: quoted)
 
 
+def _names(data: bytes) -> list[str]:
+    return sorted({m.group(2).decode() for m in _KEY.finditer(data)} - {"model"}) or ["x"]
+
+
 def random_equation(rng: random.Random, data: bytes) -> bytes:
-    names = sorted({m.group(2).decode() for m in _KEY.finditer(data)} - {"model"}) or ["x"]
+    names = _names(data)
     lhs = random_expression(rng, names)
     rhs = random_expression(rng, names)
     text = f'"{lhs} = {rhs}"'.encode()
@@ -164,8 +167,7 @@ def random_equation(rng: random.Random, data: bytes) -> bytes:
 
 def random_value(rng: random.Random, data: bytes) -> bytes:
     """Any value or list item becomes a random expression: every field that reads one."""
-    names = sorted({m.group(2).decode() for m in _KEY.finditer(data)} - {"model"}) or ["x"]
-    text = f'"{random_expression(rng, names)}"'.encode()
+    text = f'"{random_expression(rng, _names(data))}"'.encode()
     return _replace_match(rng, data, rng.choice([_VALUE, _LIST_ITEM]), lambda v: text)
 
 

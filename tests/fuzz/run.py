@@ -89,8 +89,10 @@ def report(results: list[tuple[Case, Result]], keep: Path | None) -> str:
     lines.append("\nby strategy: " + "  ".join(OUTCOMES))
     for name, counts in sorted(by_strategy.items()):
         lines.append(f"  {name:<20} " + " ".join(f"{counts.get(o, 0):5d}" for o in OUTCOMES))
-    slowest = max((r.seconds for _, r in results), default=0.0)
-    lines.append(f"\nslowest file: {slowest:.2f} s")
+    lines.append("\nslowest files:")
+    for case, result in sorted(results, key=lambda item: -item[1].seconds)[:3]:
+        lines.append(f"  {result.seconds:5.2f} s  {case.seed.relative_to(REPO)} "
+                     f"{'+'.join(case.strategies)}: {result.outcome}")
     failures = [(c, r) for c, r in results if r.outcome in FAILURES]
     if keep is not None and failures:
         keep.mkdir(parents=True, exist_ok=True)
