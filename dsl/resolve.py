@@ -27,6 +27,13 @@ def resolve_component(including: Path, target: str) -> Path | None:
     """The model file `target` names from `including`, or None."""
     for base in (including.parent, LIBRARY):
         for candidate in (base / target, base / f"{target}.yaml"):
-            if candidate.is_file():
+            if _is_file(candidate):
                 return candidate
     return None
+
+
+def _is_file(path: Path) -> bool:
+    try:
+        return path.is_file()
+    except OSError:  # a name too long for the file system, say: no such model file
+        return False

@@ -108,6 +108,13 @@ def test_comparison_in_a_multibody_force_vector(tmp_path, capsys):
                     err), err
 
 
+def test_component_path_too_long_for_the_file_system(tmp_path, capsys):
+    text = f"model: X\ncomponents:\n  a: {{model: {'x' * 300}}}\n"
+    path, status, err, _ = _check(tmp_path, text, capsys)
+    assert status == 2, err
+    assert err.startswith(f"{path}:3:14: error: component model file 'xxx"), err
+
+
 def test_dates_stay_text(tmp_path, capsys):
     """PyYAML would construct `2001-13-45` as a timestamp and fail; dynco reads it as text."""
     _, status, err, _ = _check(tmp_path, TANK.replace("model: Tank", "model: Tank\ndoc: 2001-13-45"),

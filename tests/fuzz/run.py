@@ -43,8 +43,8 @@ def make_cases(root: Path, count: int, seed: int) -> list[Case]:
     return cases
 
 
-def run_cases(cases: list[Case], jobs: int, time_limit: float = TIME_LIMIT
-              ) -> list[tuple[Case, Result]]:
+def run_cases(cases: list[Case], jobs: int, time_limit: float = TIME_LIMIT,
+              progress: bool = False) -> list[tuple[Case, Result]]:
     results: list[tuple[Case, Result]] = []
     pending = list(reversed(cases))
     running = []
@@ -59,17 +59,19 @@ def run_cases(cases: list[Case], jobs: int, time_limit: float = TIME_LIMIT
                 still.append((case, child))
             else:
                 results.append((case, result))
+                if progress and len(results) % 1000 == 0:
+                    print(f"{len(results)} of {len(cases)} files checked", file=sys.stderr)
         running = still
         time.sleep(0.002)
     return results
 
 
-def run_campaign(count: int, jobs: int, seed: int, time_limit: float = TIME_LIMIT
-                 ) -> list[tuple[Case, Result]]:
+def run_campaign(count: int, jobs: int, seed: int, time_limit: float = TIME_LIMIT,
+                 progress: bool = False) -> list[tuple[Case, Result]]:
     warm_up()
     with tempfile.TemporaryDirectory(prefix="dynco-fuzz-") as tmp:
         cases = make_cases(mirror(Path(tmp)), count, seed)
-        return run_cases(cases, jobs, time_limit)
+        return run_cases(cases, jobs, time_limit, progress)
 
 
 def report(results: list[tuple[Case, Result]], keep: Path | None) -> str:
@@ -115,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="where failing inputs are copied")
     args = parser.parse_args(argv)
     began = time.monotonic()
-    results = run_campaign(args.n, args.jobs, args.seed, args.time_limit)
+    results = run_campaign(args.n, args.jobs, args.seed, args.time_limit, progress=True)
     if args.keep.exists():
         shutil.rmtree(args.keep)
     print(report(results, args.keep))
