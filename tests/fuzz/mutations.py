@@ -215,7 +215,8 @@ def splice(rng: random.Random, data: bytes) -> bytes:
 
 def value_kind(rng: random.Random, data: bytes) -> bytes:
     kinds = [b"[]", b"{}", b"null", b"~", b"true", b"[1, 2]", b"{a: 1}", b"''", b"2001-12-14",
-             b"|\n    x", b"&anchor 1", b"*undefined", b"? complex key"]
+             b"|\n    x", b"&anchor 1", b"*undefined", b"? complex key", b'"\\ud800"',
+             b'"a\\0b"', b'"\\x85\\u2028x"', b'"\\e[31m"', b'"\\U0010ffff"', b"'it''s'"]
     return _replace_match(rng, data, _VALUE, lambda v: rng.choice(kinds))
 
 
