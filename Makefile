@@ -8,7 +8,7 @@ PY      := $(VENV)/bin/python
 DEMO    := build/demo
 APT_PACKAGES := libsundials-dev gcc-arm-none-eabi
 
-.PHONY: demo test test-all fuzz bench setup system-packages clean
+.PHONY: demo test test-all fuzz mutation bench setup system-packages clean
 
 demo: setup
 	$(VENV)/bin/dynco simulate examples/hydraulic/cascade_polynomial.yaml \
@@ -25,6 +25,10 @@ test-all: setup
 N ?= 10000
 fuzz: setup
 	$(PY) -m tests.fuzz.run -n $(N)
+
+# Plants known bugs one at a time in a temporary copy; reports which the tests miss.
+mutation: setup
+	$(PY) tests/mutation/run.py
 
 bench: setup
 	$(PY) benchmarks/hydraulic_vs_peers.py

@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from dynco.compiler.embedded_cli import add_embedded_arguments, build_embedded_command
+from dynco.compiler.targets.embedded.cli import add_embedded_arguments, build_embedded_command
 from dynco.dsl.source import DyncoError
 
 EXIT_USER_ERROR = 2
@@ -95,9 +95,9 @@ def _progress(message: str) -> None:
 
 
 def _check(args) -> int:
-    from dynco.compiler.pipeline import to_ode
-    from dynco.dsl.yaml_front import load_model_file
-    flat, ode = to_ode(load_model_file(args.model))
+    from dynco.compiler.pipeline import run
+    products = run(args.model, through="structure")
+    flat, ode = products.flat, products.system
     free = [p for p in ode.parameters if p.free]
     print(f"model {flat.name}: {len(ode.states)} states, {len(flat.equations)} equations, "
           f"{len(flat.variables)} variables, {len(free)} parameters "
@@ -149,18 +149,17 @@ def _analyze(args) -> int:
 
     from dynco.compiler.analysis import AnalysisRequest, analyse
     from dynco.compiler.analysis.report import to_json, to_text
-    from dynco.compiler.pipeline import to_ode
-    from dynco.dsl.yaml_front import load_model_file
-    _, ode = to_ode(load_model_file(args.model))
+    from dynco.compiler.pipeline import run
+    products = run(args.model, through="structure")
     chosen = args.linearise or args.stability_limit or args.auto or args.regressor or args.lyapunov
     request = AnalysisRequest(
         overrides=dict(_param(text) for text in args.param), operating_point=args.at,
         time=args.time, linearise=args.linearise or not chosen,
         stability_parameter=args.stability_limit, auto_lyapunov=args.auto,
         sample_time=args.sample_time,
-        certificate=args.lyapunov or (not chosen and ode.lyapunov is not None),
+        certificate=args.lyapunov or (not chosen and products.model.lyapunov is not None),
         regressor=args.regressor, unknown=args.unknown.split(",") if args.unknown else None)
-    report = analyse(ode, request)
+    report = analyse(products, request)
     print(json.dumps(to_json(report), indent=2) if args.json else to_text(report), end="")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
 

@@ -4,14 +4,14 @@ from __future__ import annotations
 import numpy as np
 import sympy
 
-from dynco.compiler.linear_system import CHOLESKY
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler.ir.linear_system import CHOLESKY
+from dynco.compiler.pipeline import run
 from dynco.dsl.expr import symbol
 
 
 def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """dynco's mass matrix and generalized forces at `state` (parameters at defaults)."""
-    _, ode = to_ode(model_ir)
+    ode = run(model_ir, through="structure").system
     env: dict[sympy.Symbol, sympy.Expr] = {}
     for par in ode.parameters:
         env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))
@@ -19,7 +19,7 @@ def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray,
     env[symbol("time")] = sympy.Float(0)
     for sym, expr in ode.assignments:
         env[sym] = expr.xreplace(env)
-    system = next(s for _, s in ode.linear_systems if s.method == CHOLESKY)
+    system = next(s for s in ode.linear_systems if s.method == CHOLESKY)
     n = system.size
     mass = np.zeros((n, n))
     for (row, col), expr in system.matrix.items():

@@ -10,10 +10,9 @@ import sympy
 from dynco.compiler.analysis import AnalysisRequest, analyse
 from dynco.compiler.analysis.report import SCHEMA, to_json
 from dynco.compiler.cli import main
-from dynco.compiler.pipeline import to_ode
+from dynco.compiler import pipeline
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError
-from dynco.dsl.yaml_front import load_model_file
 from tests.conftest import EXAMPLES, MODELS
 
 M, B, A, V, BETA, KC, KQ = 128.7, 162.73, 1.075e-3, 0.874e-3, 1.4e8, 2.5e-12, 0.76
@@ -24,8 +23,8 @@ GAIN = 4 * BETA * A * KQ / (V * M)
 
 
 def run(path, **request) -> dict:
-    _, ode = to_ode(load_model_file(path))
-    return to_json(analyse(ode, AnalysisRequest(**request)))
+    products = pipeline.run(path, through="structure")
+    return to_json(analyse(products, AnalysisRequest(**request)))
 
 
 def poles(report: dict) -> np.ndarray:
@@ -37,8 +36,9 @@ def test_actuator_poles_match_the_closed_form():
     pair = np.roots([1, A1, A0])
     expected = np.sort_complex(np.array([0, *pair]))
     np.testing.assert_allclose(poles(report), expected, rtol=1e-9, atol=1e-9)
-    assert pair[0].real == pytest.approx(-1.43, abs=0.01)
-    assert abs(pair[0].imag) == pytest.approx(75.85, abs=0.01)
+    upper = poles(report)[np.argmax(poles(report).imag)]
+    assert upper.real == pytest.approx(-1.43, abs=0.01)  # digest: w_n 75.9, zeta 0.019
+    assert upper.imag == pytest.approx(75.85, abs=0.01)
     assert report["operating_point"]["exact"]
     channel = next(c for c in report["linearisation"]["channels"] if c["input"] == "u")
     assert channel["gain"] == pytest.approx(GAIN, rel=1e-9)
@@ -67,15 +67,16 @@ def test_pd_limit_of_the_derivative_gain():
 
 
 def test_rotor_pair_linearisation_is_symbolic():
-    _, ode = to_ode(load_model_file(MODELS / "maglev" / "rotor_electromagnet_pair.yaml"))
-    report = analyse(ode, AnalysisRequest())
+    products = pipeline.run(MODELS / "maglev" / "rotor_electromagnet_pair.yaml",
+                            through="structure")
+    report = analyse(products, AnalysisRequest())
     Km, I, Mr, x0 = (symbol(n) for n in ("Km", "I", "Mr", "x0"))
     A_sym, B_sym = report.linearisation.symbolic["A"], report.linearisation.symbolic["B"]
     assert sympy.simplify(A_sym[1, 0] - 4 * Km * I**2 / (Mr * x0**3)) == 0
     assert sympy.simplify(B_sym[1, 0] - 4 * Km * I / (Mr * x0**2)) == 0
     a21 = 4 * 1.78e-4 / (75 * 1.5e-3**3)
     assert report.linearisation.A[1, 0] == pytest.approx(a21, rel=1e-12)
-    assert a21 == pytest.approx(2813, abs=1)
+    assert report.linearisation.A[1, 0] == pytest.approx(2813, abs=1)  # reference README
     assert report.linearisation.B[1, 0] == pytest.approx(4 * 1.78e-4 / (75 * 1.5e-3**2))
     np.testing.assert_allclose(np.sort(report.linearisation.poles.real),
                                [-np.sqrt(a21), np.sqrt(a21)], rtol=1e-12)
@@ -141,6 +142,6 @@ def test_no_equilibrium_is_refused_with_a_location(write_model, capsys):
 
 
 def test_unknown_stability_parameter_lists_the_parameters():
-    _, ode = to_ode(load_model_file(EXAMPLES / "hydraulic" / "p_polynomial.yaml"))
+    products = pipeline.run(EXAMPLES / "hydraulic" / "p_polynomial.yaml", through="structure")
     with pytest.raises(DyncoError, match="no parameter 'Q'"):
-        analyse(ode, AnalysisRequest(stability_parameter="Q"))
+        analyse(products, AnalysisRequest(stability_parameter="Q"))

@@ -9,9 +9,10 @@ import subprocess
 import numpy as np
 import pytest
 
+from dynco.compiler import build
 from dynco.compiler.api import read_csv
 from dynco.compiler.cli import main
-from dynco.compiler.embedded_target import build_embedded
+from dynco.compiler.targets.embedded.build import build_embedded
 from dynco.dsl.source import DyncoError
 
 FORCED_AND_OSCILLATOR = """
@@ -68,6 +69,52 @@ def test_order_of_accuracy(write_model, tmp_path, method, order, options):
     assert math.log2(coarse / fine) == pytest.approx(order, abs=0.15)
 
 
+STIFF_LINEAR = """
+model: StiffLinear
+states:
+  a: {start: 1}
+  b: {start: -0.5}
+  c: {start: 0.25}
+equations:
+  - der(a) = -50*a + 2*b
+  - der(b) = 3*a - b + c
+  - der(c) = b - 0.2*c
+"""
+STIFF_A = np.array([[-50.0, 2, 0], [3, -1, 1], [0, 1, -0.2]])
+
+
+def linearly_implicit_recursion(x0, h: float, steps: int, implicit: list[int]) -> np.ndarray:
+    """x(k+1) = x(k) + h f, with (I - h A_II) solved on the implicit rows I: the cross
+    terms A_IE dropped; all rows implicit, this is (I - h A)^-1 x(k)."""
+    rows, x = [np.array(x0, float)], np.array(x0, float)
+    block = np.ix_(implicit, implicit)
+    for _ in range(steps):
+        delta = h * STIFF_A @ x
+        delta[implicit] = np.linalg.solve(np.eye(len(implicit)) - h * STIFF_A[block],
+                                          delta[implicit])
+        x = x + delta
+        rows.append(x)
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("method, implicit", [
+    ("implicit-euler", None),
+    ("linearly-implicit-euler", None),
+    ("linearly-implicit-euler", ["a"]),
+])
+def test_implicit_steps_are_the_exact_recursion(write_model, tmp_path, method, implicit):
+    """h = 0.05: explicit Euler on the -50 row would be |1 - 2.5| > 1 per step."""
+    options = {"implicit": implicit} if implicit else {}
+    build = build_embedded(write_model(STIFF_LINEAR), tmp_path / "out", measure=False,
+                           method=method, dt=0.05, **options)
+    result = run_host(build, "--steps", "20")
+    rows = [0] if implicit else [0, 1, 2]
+    expected = linearly_implicit_recursion([1, -0.5, 0.25], 0.05, 20, rows)
+    np.testing.assert_allclose(result.time, 0.05 * np.arange(21), rtol=1e-12)
+    computed = np.stack([result.a, result.b, result.c], axis=1)
+    np.testing.assert_allclose(computed, expected, rtol=1e-12, atol=1e-14)
+
+
 def test_float_build_agrees_with_double_to_single_precision(write_model, tmp_path):
     path = write_model(FORCED_AND_OSCILLATOR)
     results = [run_host(build_embedded(path, tmp_path / real, measure=False, method="rk4",
@@ -108,6 +155,33 @@ def test_cost_report_counts_match_the_equations_and_the_c_text(write_model, tmp_
     assert cost["state_bytes"] > 0 and cost["host_ns_per_step"] > 0
     text = (build.out_dir / "counted_cost.txt").read_text()
     assert "host time per step" in text and "state struct" in text
+
+
+def test_cost_report_and_work_array_follow_the_runtime_header(write_model, tmp_path,
+                                                              monkeypatch):
+    """The runtime's sizes and counts come from dy_costs.h as the C compiler reads it: a
+    different macro there changes the report and the state struct."""
+    path = write_model(COUNTED)
+    stock = build_embedded(path, tmp_path / "stock", measure=False, method="rk4", dt=1e-3)
+    package = tmp_path / "package"
+    shutil.copytree(build.runtime_dir(), package / "runtime_c")
+    header = package / "runtime_c" / "dy_costs.h"
+    text = header.read_text()
+    planted = text.replace("X(add, (k) * (7 * (n) + 3))", "X(add, (k) * (7 * (n) + 1003))") \
+        .replace("#define DY_STEP_RK4_WORK(n) (5 * (n))", "#define DY_STEP_RK4_WORK(n) (6 * (n))")
+    assert planted.count("1003") == 1 and "(6 * (n))" in planted
+    header.write_text(planted)
+    monkeypatch.setattr(build, "PACKAGE_ROOT", package)
+    changed = build_embedded(path, tmp_path / "planted", measure=False, method="rk4", dt=1e-3)
+    for key in ("method_operations", "per_step"):
+        assert changed.cost[key] == stock.cost[key] | {"add": stock.cost[key]["add"] + 1000}
+    assert changed.cost["functions"] == stock.cost["functions"]
+
+    def state_bytes(result) -> int:
+        done = subprocess.run([str(result.host), "--benchmark", "1"], capture_output=True,
+                              text=True, check=True)
+        return int(done.stdout.split("state_bytes")[1])
+    assert state_bytes(changed) == state_bytes(stock) + 2 * 8  # n more doubles of work
 
 
 STIFF = """
@@ -228,10 +302,10 @@ def test_generated_code_compiles_clean_on_host_and_uses_no_heap_or_stdio(
     assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
 
 
-@pytest.mark.skipif(shutil.which("arm-none-eabi-gcc") is None,
-                    reason="arm-none-eabi-gcc is not installed (apt-get install gcc-arm-none-eabi)")
 @pytest.mark.parametrize("real", ["float", "double"])
 def test_generated_code_cross_compiles_for_cortex_m4(write_model, tmp_path, real):
+    assert shutil.which("arm-none-eabi-gcc"), \
+        "arm-none-eabi-gcc is not installed: `make setup` installs gcc-arm-none-eabi"
     build = build_embedded(write_model(COUNTED), tmp_path / "out", measure=False,
                            method="linearly-implicit-euler", dt=1e-3, real=real)
     symbols = _compile("arm-none-eabi-gcc", ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",

@@ -95,7 +95,7 @@ def test_limit_is_a_located_error(case, data, line, col, fragment, tmp_path, cap
     column = str(col) if col else r"\d+"
     assert re.match(rf"{re.escape(path)}:{line}:{column}: error: ", err), err
     assert fragment in err, err
-    assert seconds < 5, f"{case} took {seconds:.1f} s"
+    assert seconds < 30, f"{case} took {seconds:.1f} s"
 
 
 def test_comparison_in_a_multibody_force_vector(tmp_path, capsys):

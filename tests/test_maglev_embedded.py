@@ -9,11 +9,9 @@ import pytest
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
-from dynco.compiler.derive import derive
-from dynco.compiler.embedded_target import build_embedded
-from dynco.compiler.pipeline import to_ode
-from dynco.compiler.stability import jacobian_at_start
-from dynco.dsl.yaml_front import load_model_file
+from dynco.compiler.targets.embedded.build import build_embedded
+from dynco.compiler import pipeline
+from dynco.compiler.targets.embedded.stability import jacobian_at_start
 from tests.conftest import EXAMPLES, MODELS
 
 MU0, A, C, N = 4 * math.pi * 1e-7, 0.03, 0.06, 1300
@@ -35,7 +33,6 @@ def test_open_loop_magnet_grows_with_sqrt_2g_over_z0(tmp_path):
     growing = [m.eigenvalue for m in build.stability.growing_modes]
     assert len(growing) == 1
     assert growing[0].real == pytest.approx(math.sqrt(2 * G / Z0), rel=1e-9)
-    assert MASS == pytest.approx(3.82, abs=5e-3)  # the digest's 37.5 N at (0.7 A, 5 mm)
 
 
 def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
@@ -48,8 +45,7 @@ def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
       - magnet.z -> ctrl.gap
       - ctrl.Ve -> magnet.Ve
     """)
-    _, ode = to_ode(load_model_file(path))
-    computed = jacobian_at_start(derive(ode))
+    computed = jacobian_at_start(pipeline.run(path).derived)
     # states z, v, i, zf; F = k1 (i/z)^2, Ve = Ve0 + kp (z - z0) + kd (z - zf)/Tf
     dF_dz, dF_di = -2 * K1 * I0**2 / Z0**3, 2 * K1 * I0 / Z0**2
     dVe_dz, dVe_dzf = KP + KD / TF, -KD / TF
@@ -59,7 +55,9 @@ def test_closed_loop_jacobian_matches_the_hand_linearisation(write_model):
         [POLE / R * dVe_dz, 0, -POLE, POLE / R * dVe_dzf],
         [1 / TF, 0, 0, -1 / TF]])
     np.testing.assert_allclose(computed, expected, rtol=1e-9, atol=1e-9)
-    assert np.linalg.eigvals(expected).real.max() < 0
+    assert np.linalg.eigvals(computed).real.max() < 0
+    # the model's mass, seen through dv'/di: the digest's 37.5 N at (0.7 A, 5 mm)
+    assert -dF_di / computed[1, 2] == pytest.approx(3.82, abs=5e-3)
 
 
 def test_levitation_at_3khz_in_float_settles_at_the_design_point(tmp_path):

@@ -1,11 +1,14 @@
 """The Python DSL builds the same ModelIR as YAML: identical C for the hydraulic actuator."""
 from __future__ import annotations
 
+import inspect
+
 import pytest
 
 from dynco.compiler import simulate
-from dynco.compiler.pipeline import to_simulation_code
-from dynco.dsl import DyncoError, Model, der, load_model_file
+from dynco.compiler.pipeline import run
+from dynco.compiler.targets.simulation import generate
+from dynco.dsl import DyncoError, Model, der
 from tests.conftest import MODELS
 
 
@@ -31,8 +34,8 @@ def hydraulic_actuator() -> Model:
 
 
 def test_yaml_and_python_generate_identical_c():
-    from_yaml = to_simulation_code(load_model_file(MODELS / "hydraulic" / "actuator.yaml"))
-    from_python = to_simulation_code(hydraulic_actuator().build())
+    from_yaml = run(MODELS / "hydraulic" / "actuator.yaml", target=generate).code
+    from_python = run(hydraulic_actuator(), target=generate).code
     assert from_python.files == from_yaml.files
 
 
@@ -62,7 +65,8 @@ def test_python_dsl_errors_point_at_the_users_line():
     m = Model("Bad")
     m.state("x", unit="m")
     m.equation("der(x) = y")  # the line the error must name
+    line = inspect.currentframe().f_lineno - 1
     with pytest.raises(DyncoError) as info:
         m.build()
-    assert info.value.loc.file == __file__
+    assert (info.value.loc.file, info.value.loc.line) == (__file__, line)
     assert "unknown name 'y'" in info.value.message

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import sympy
 
-from dynco.compiler.analysis.system import ClosedLoop, resolve_parameter
-from dynco.compiler.flatten import FlatEquation
+from dynco.compiler.analysis.system import ClosedLoop, model_file, resolve_parameter
+from dynco.compiler.ir.flat import FlatEquation
 from dynco.dsl.expr import der, symbol
 
 
@@ -27,12 +27,15 @@ class RegressorRow:
 
 def regressor(loop: ClosedLoop, unknown: list[str] | None = None) -> list[RegressorRow]:
     """Y phi for every equation that involves an unknown parameter."""
-    names = [resolve_parameter(loop.ode, n, free_only=True) for n in unknown] if unknown else \
-        [p.name for p in loop.ode.parameters if p.free and not p.is_input]
+    if unknown:
+        file = model_file(loop.model)
+        names = [resolve_parameter(loop.ode, n, file, free_only=True) for n in unknown]
+    else:
+        names = [p.name for p in loop.ode.parameters if p.free and not p.is_input]
     unknowns = {symbol(n) for n in names}
     primes = _derivative_names(loop)
     rows = []
-    for equation in loop.ode.equations:
+    for equation in loop.equations:
         residual = (equation.lhs - equation.rhs).xreplace(loop.parameter_definitions)
         residual = sympy.expand(residual.xreplace(primes))
         if not residual.free_symbols & unknowns:
@@ -44,7 +47,7 @@ def regressor(loop: ClosedLoop, unknown: list[str] | None = None) -> list[Regres
 def _derivative_names(loop: ClosedLoop) -> dict[sympy.Expr, sympy.Expr]:
     """der(s) and velocity states written as derivatives of the coordinate they integrate."""
     velocity = {}
-    for equation in loop.ode.equations:
+    for equation in loop.equations:
         lhs, rhs = equation.lhs, equation.rhs
         if isinstance(lhs, type(der(symbol("x")))) and rhs in loop.states:
             velocity[rhs] = lhs.args[0]

@@ -5,9 +5,12 @@ from dataclasses import dataclass
 
 import sympy
 
-from dynco.compiler.linear_system import CHOLESKY, LinearSystem
-from dynco.compiler.structure import OdeSystem, derivative_symbol
+from dynco.compiler.ir.flat import FlatEquation
+from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
+from dynco.compiler.ir.products import Products
+from dynco.compiler.ir.system import OdeSystem, derivative_symbol
 from dynco.dsl.expr import symbol
+from dynco.dsl.ir.model import ModelIR
 from dynco.dsl.source import DyncoError, SourceLoc
 
 
@@ -20,6 +23,10 @@ class ClosedLoop:
     """Explicit right-hand sides and outputs, every dependent parameter substituted."""
 
     ode: OdeSystem
+    model: ModelIR
+    """The model as read: its lyapunov and operating_points sections."""
+    equations: list[FlatEquation]
+    """The flat equations as written (for the regressor)."""
     states: list[sympy.Symbol]
     rhs: list[sympy.Expr]
     outputs: list[tuple[str, sympy.Expr]]
@@ -45,8 +52,9 @@ class ClosedLoop:
         return [self.in_free_parameters(s.start) for s in self.ode.states]
 
 
-def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> ClosedLoop:
-    """Build the ClosedLoop of `ode`; `overrides` set free parameters or inputs by name."""
+def closed_loop(products: Products, overrides: dict[str, float] | None = None) -> ClosedLoop:
+    """The ClosedLoop of a pipeline run; `overrides` set free parameters or inputs by name."""
+    ode = products.system
     definitions: dict[sympy.Symbol, sympy.Expr] = {}
     for par in ode.parameters:
         if not par.free:
@@ -59,27 +67,27 @@ def closed_loop(ode: OdeSystem, overrides: dict[str, float] | None = None) -> Cl
     free = [p for p in ode.parameters if p.free]
     values = {symbol(p.name): float(p.value) for p in free}
     for name, value in (overrides or {}).items():
-        values[symbol(resolve_parameter(ode, name, free_only=True))] = float(value)
+        values[symbol(resolve_parameter(ode, name, model_file(products.model),
+                                        free_only=True))] = float(value)
     loop = ClosedLoop(
-        ode=ode, states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
+        ode=ode, model=products.model, equations=products.flat.equations,
+        states=[symbol(s.name) for s in ode.states], rhs=[], outputs=[],
         parameters=[symbol(p.name) for p in free if not p.is_input],
         inputs=[symbol(p.name) for p in free if p.is_input], values=values,
         parameter_definitions=definitions, signals=signals)
     loop.rhs = [loop.in_free_parameters(signals[d]) for d in ode.derivatives]
-    columns = dict(ode.columns)
-    loop.outputs = [(name, loop.in_free_parameters(columns[name])) for name in ode.outputs]
+    loop.outputs = [(name, loop.in_free_parameters(expr)) for name, expr in ode.outputs]
     return loop
 
 
 def _signals(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
     """Every assignment, and every linear system solved symbolically, in evaluation order."""
     signals: dict[sympy.Symbol, sympy.Expr] = {}
-    systems = sorted(ode.linear_systems, key=lambda item: item[0])
-    for position in range(len(ode.assignments) + 1):
-        for _, system in (item for item in systems if item[0] == position):
-            signals.update(_solved(system, signals))
-        if position < len(ode.assignments):
-            sym, expr = ode.assignments[position]
+    for block in ode.blocks:
+        if isinstance(block, LinearSystem):
+            signals.update(_solved(block, signals))
+            continue
+        for sym, expr in block.assignments:
             signals[sym] = expr.xreplace(signals)
     return signals
 
@@ -100,8 +108,15 @@ def _solved(system: LinearSystem, signals: dict[sympy.Symbol, sympy.Expr]
     return {derivative_symbol(s): sympy.cancel(v) for s, v in zip(system.states, solution)}
 
 
-def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str:
-    """The flattened name `name` means: itself, or the one parameter it ends (`P` -> `ctrl.P`)."""
+def model_file(model: ModelIR) -> SourceLoc:
+    """Where errors about names given on the command line point: the model file."""
+    return SourceLoc(model.sources[0]) if model.sources else model.loc
+
+
+def resolve_parameter(ode: OdeSystem, name: str, loc: SourceLoc, free_only: bool = False
+                      ) -> str:
+    """The flattened name `name` means: itself, or the one parameter it ends (`P` -> `ctrl.P`);
+    errors point at `loc`."""
     candidates = [p for p in ode.parameters if p.free or not free_only]
     names = [p.name for p in candidates]
     if name in names:
@@ -109,7 +124,6 @@ def resolve_parameter(ode: OdeSystem, name: str, free_only: bool = False) -> str
     matches = [n for n in names if n.rsplit(".", 1)[-1] == name]
     if len(matches) == 1:
         return matches[0]
-    loc = SourceLoc(ode.sources[0]) if ode.sources else ode.loc
     if matches:
         raise DyncoError(f"parameter name {name!r} is ambiguous: {', '.join(matches)}", loc,
                          "use the flattened name")

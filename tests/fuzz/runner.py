@@ -37,7 +37,7 @@ class Result:
 def warm_up() -> None:
     """Import and initialise what every check needs once, so each forked child starts warm."""
     from dynco.compiler.cli import main
-    from dynco.compiler.units import parse_unit
+    from dynco.compiler.phases.units import parse_unit
     from dynco.dsl.source import SourceLoc
     parse_unit("m", SourceLoc("<warm-up>"))
     with open(os.devnull, "w") as sink:

@@ -1,0 +1,91 @@
+"""derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
+from __future__ import annotations
+
+import sympy
+
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.phases.derive.cse import shared_subexpressions
+from dynco.compiler.phases.derive.program import program_blocks
+from dynco.dsl.expr import symbol
+from dynco.dsl.source import DyncoError
+
+
+def derive(ode: OdeSystem) -> DerivedModel:
+    """Substitute the assignments, differentiate, and share common subexpressions."""
+    recorded = recorded_columns(ode)
+    if ode.linear_systems:
+        rhs, jacobian, column_block, program = program_blocks(ode, recorded)
+        values = None
+    else:
+        values = substituted_assignments(ode)
+        rhs, jacobian, column_block = _inlined_blocks(ode, values, recorded)
+        program = None
+    params = ode.parameters
+    n_free = sum(1 for p in params if p.free)
+    return DerivedModel(
+        name=ode.name, doc=ode.doc, loc=ode.loc, states=ode.states, parameters=params,
+        n_free=n_free, column_names=[name for name, _ in recorded],
+        n_outputs=len(ode.outputs),
+        dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
+        start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
+        rhs=rhs, jacobian=jacobian, columns=column_block,
+        experiment=ode.experiment, program=program,
+        **_discrete_blocks(ode, program, values))
+
+
+def recorded_columns(ode: OdeSystem) -> list[tuple[str, sympy.Expr]]:
+    """What the targets record, by name: top-level outputs, states, algebraic variables,
+    then discrete states."""
+    recorded = list(ode.outputs) + [(s.name, symbol(s.name)) for s in ode.states]
+    recorded += [(name, symbol(name)) for name in ode.variables]
+    if ode.discrete is not None:
+        recorded += [(st.name, symbol(st.name)) for st in ode.discrete.states]
+    return recorded
+
+
+def substituted_assignments(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every assigned symbol as an expression of t, x and p alone."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for sym, expr in ode.assignments:
+        values[sym] = expr.xreplace(values)
+    return values
+
+
+def _discrete_blocks(ode: OdeSystem, program, values) -> dict:
+    """Start and update code of the discrete states, every assignment substituted."""
+    if ode.discrete is None:
+        return {}
+    if program is not None:
+        raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems "
+                         "numerically, which the simulation target cannot combine yet",
+                         ode.discrete.loc, "keep discrete blocks out of multibody models")
+    return dict(
+        discrete=ode.discrete,
+        discrete_start=shared_subexpressions(
+            list(enumerate(s.start for s in ode.discrete.states))),
+        discrete_update=shared_subexpressions(
+            [(j, e.xreplace(values)) for j, e in enumerate(ode.discrete.updates)]))
+
+
+def _inlined_blocks(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr],
+                    recorded: list[tuple[str, sympy.Expr]]
+                    ) -> tuple[CodeBlock, CodeBlock, CodeBlock]:
+    """rhs, analytic Jacobian and columns with every assignment substituted."""
+    f = [values[d] for d in ode.derivatives]
+    x = [symbol(s.name) for s in ode.states]
+    n = len(x)
+    jac = [(row + n * col, _regular(sympy.diff(f[row], x[col])))
+           for col in range(n) for row in range(n)]
+    return (shared_subexpressions(list(enumerate(f))),
+            shared_subexpressions([(k, e) for k, e in jac if e != 0]),
+            shared_subexpressions(
+                [(i, e.xreplace(values)) for i, (_, e) in enumerate(recorded)]))
+
+
+def _regular(expr: sympy.Expr) -> sympy.Expr:
+    """Derivatives of kinks and steps, taken as zero almost everywhere."""
+    expr = expr.replace(lambda e: isinstance(e, sympy.DiracDelta), lambda e: sympy.Integer(0))
+    expr = expr.replace(lambda e: isinstance(e, sympy.Heaviside),
+                        lambda e: sympy.Piecewise((1, e.args[0] > 0), (0, True)))
+    return expr.replace(lambda e: isinstance(e, sympy.Derivative), lambda e: sympy.Integer(0))

@@ -1,0 +1,129 @@
+"""flatten: hierarchical ModelIR -> FlatModel, dotted names, connections and blocks expanded."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import networkx as nx
+import sympy
+
+from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
+    FlatParameter, FlatState, FlatVariable
+from dynco.compiler.phases.flatten.blocks import lower_blocks
+from dynco.dsl.expr import names_in, symbol
+from dynco.dsl.ir import model as ir
+from dynco.features.multibody.flatten import merge_multibody, prefixed_multibody
+from dynco.features.multibody.ir import MultibodyIR
+
+
+def flatten(model: ir.ModelIR) -> FlatModel:
+    """Expand components into one namespace; top-level inputs become free parameters."""
+    flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
+    _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
+    for name, expr in _outputs_in_model_names(model).items():
+        out = model.outputs[name]
+        flat.outputs[name] = FlatOutput(name, expr, out.unit, out.loc)
+    return flat
+
+
+def _outputs_in_model_names(model: ir.ModelIR) -> dict[str, sympy.Expr]:
+    """Top-level output expressions with the other outputs they use substituted: outputs
+    are CSV columns, not unknowns (validation refused circles)."""
+    graph = nx.DiGraph()
+    for name, out in model.outputs.items():
+        graph.add_node(name)
+        graph.add_edges_from((used, name) for used in names_in(out.expr) if used in model.outputs)
+    exprs: dict[str, sympy.Expr] = {}
+    for name in nx.topological_sort(graph):
+        expr = model.outputs[name].expr
+        exprs[name] = expr.xreplace({symbol(u): exprs[u] for u in names_in(expr)
+                                     if u in model.outputs})
+    return {name: exprs[name] for name in model.outputs}
+
+
+def _renamer(prefix: str):
+    """A function that puts `prefix` in front of every name in an expression."""
+    def rename(expr: sympy.Expr) -> sympy.Expr:
+        if not prefix:
+            return expr
+        return expr.xreplace({symbol(n): symbol(prefix + n) for n in names_in(expr)})
+    return rename
+
+
+class _Flattener:
+    def __init__(self, flat: FlatModel) -> None:
+        self.flat = flat
+
+    def add(self, model: ir.ModelIR, prefix: str,
+            connected: dict[str, tuple[sympy.Expr, ir.Connection]],
+            overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
+        """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
+        rename = _renamer(prefix)
+        param_values, start_values = overrides
+        for name, par in model.parameters.items():
+            value = param_values.get(name, rename(par.value))
+            self.flat.parameters[prefix + name] = FlatParameter(
+                prefix + name, value, par.unit, par.doc, par.loc)
+        for name, inp in model.inputs.items():
+            self.add_input(prefix + name, inp, connected.get(name), rename)
+        for name, st in model.states.items():
+            start = start_values.get(name, rename(st.start))
+            self.flat.states[prefix + name] = replace(st, name=prefix + name, start=start)
+        for name, var in model.variables.items():
+            expr = None if var.expr is None else rename(var.expr)
+            self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,
+                                                              var.doc, var.loc)
+        if prefix:
+            for name, out in model.outputs.items():
+                self.flat.variables[prefix + name] = FlatVariable(
+                    prefix + name, rename(out.expr), out.unit, "", out.loc, alias=True)
+        for eq in model.equations:
+            self.flat.equations.append(
+                FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc))
+        if model.multibody is not None:
+            self.add_multibody(model.multibody, prefix, rename, start_values)
+        for clock_name, clock in model.discrete.items():
+            self.flat.discrete.append(FlatClock(
+                prefix + clock_name, clock.period,
+                {prefix + n: replace(st, name=prefix + n, start=rename(st.start))
+                 for n, st in clock.states.items()},
+                {prefix + n: FlatEquation(rename(eq.lhs), rename(eq.rhs), eq.text, eq.loc)
+                 for n, eq in clock.updates.items()},
+                clock.loc, clock.period_loc))
+        if model.blocks:
+            lower_blocks(self.flat, model.blocks, prefix, rename)
+        for comp_name, component in model.components.items():
+            self.add_component(prefix, comp_name, component, model.connections, rename)
+
+    def add_multibody(self, system: MultibodyIR, prefix: str, rename,
+                      start_values: dict[str, sympy.Expr]) -> None:
+        """Coordinates and speeds become states, measures variables; the rest is merged."""
+        renamed = prefixed_multibody(system, prefix, rename)
+        for local, item in (*system.coordinates.items(), *system.speeds.items()):
+            start = start_values.get(local, rename(item.start))
+            self.flat.states[prefix + local] = FlatState(prefix + local, start, item.unit,
+                                                         item.doc, item.loc)
+        for measure in renamed.measures.values():
+            self.flat.variables[measure.name] = FlatVariable(measure.name, None, measure.unit,
+                                                             measure.doc, measure.loc)
+        self.flat.multibody = merge_multibody(self.flat.multibody, renamed)
+
+    def add_input(self, name: str, inp: ir.Input,
+                  source: tuple[sympy.Expr, ir.Connection] | None, rename) -> None:
+        if source is not None:
+            expr, conn = source
+            self.flat.variables[name] = FlatVariable(
+                name, expr, inp.unit, inp.doc, conn.loc, alias=True,
+                definition=f"the connection `{conn.source} -> {conn.target}`")
+            return
+        value = sympy.Integer(0) if inp.value is None else rename(inp.value)
+        self.flat.parameters[name] = FlatParameter(name, value, inp.unit, inp.doc, inp.loc,
+                                                   is_input=True)
+
+    def add_component(self, prefix: str, comp_name: str, component: ir.Component,
+                      connections: list[ir.Connection], rename) -> None:
+        sub_prefix = f"{prefix}{comp_name}."
+        connected = {conn.target.partition(".")[2]: (symbol(prefix + conn.source), conn)
+                     for conn in connections if conn.target.partition(".")[0] == comp_name}
+        overrides = ({k: rename(o.value) for k, o in component.parameters.items()},
+                     {k: rename(o.value) for k, o in component.starts.items()})
+        self.add(component.model, sub_prefix, connected, overrides)

@@ -1,0 +1,237 @@
+"""structure: FlatModel -> OdeSystem, by matching, strongly connected components and solving.
+
+Every equation is matched to one unknown (a state derivative or an algebraic
+variable without a definition); the blocks of the dependency graph are then
+solved one by one in evaluation order (BLT). A block of several unknowns is
+solved when it is linear in derivatives and implicit variables; a cycle through
+defined variables is an algebraic loop and an error.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import networkx as nx
+import sympy
+from networkx.algorithms import bipartite
+from sympy.solvers.solveset import NonlinearError
+
+from dynco.compiler.ir.flat import FlatModel, FlatParameter
+from dynco.compiler.ir.linear_system import LinearSystem
+from dynco.compiler.ir.system import Block, ExplicitBlock, OdeSystem, derivative_symbol
+from dynco.compiler.phases.structure.discrete import schedule
+from dynco.dsl.expr import der, symbol
+from dynco.dsl.source import DyncoError, SourceLoc
+
+MAX_LINEAR_BLOCK = 12
+
+
+@dataclass
+class _Node:
+    symbol: sympy.Symbol
+    residual: sympy.Expr | None
+    """lhs - rhs of the matched equation; None for a defined variable."""
+    definition: sympy.Expr | None
+    loc: SourceLoc
+    label: str
+    system: LinearSystem | None = None
+    """The numerically solved linear system that determines this unknown, if any."""
+
+
+def analyse_structure(flat: FlatModel) -> OdeSystem:
+    """Sort and solve the flat equations into an explicit ODE."""
+    to_dummy = {der(symbol(s)): derivative_symbol(s) for s in flat.states}
+    residuals = [(eq, (eq.lhs - eq.rhs).xreplace(to_dummy)) for eq in flat.equations]
+    _check_derivatives_known(flat, residuals, to_dummy)
+    unknowns = {derivative_symbol(s): f"der({s})" for s in flat.states}
+    unknowns.update({symbol(n): n for n, v in flat.variables.items() if v.expr is None})
+    system_nodes = _system_nodes(flat.linear_systems, to_dummy)
+    nodes = _match(flat, residuals, {u: n for u, n in unknowns.items() if u not in system_nodes})
+    nodes.update(system_nodes)
+    for name, var in flat.variables.items():
+        if var.expr is not None:
+            nodes[symbol(name)] = _Node(symbol(name), None, var.expr, var.loc, name)
+    return OdeSystem(
+        flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
+        _solve_in_order(nodes), [derivative_symbol(s) for s in flat.states],
+        outputs=[(n, out.expr) for n, out in flat.outputs.items()],
+        variables=[n for n, v in flat.variables.items() if not v.alias],
+        experiment=flat.experiment, discrete=schedule(flat))
+
+
+def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:
+    for eq, residual in residuals:
+        leftover = residual.atoms(der)
+        if leftover:
+            raise DyncoError(f"equation `{eq.text}` takes the derivative of "
+                             f"{leftover.pop().args[0]}, which is not a state", eq.loc,
+                             "der() applies to states only")
+
+
+def _match(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str]
+           ) -> dict[sympy.Symbol, _Node]:
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(residuals)), bipartite=0)
+    graph.add_nodes_from(unknowns, bipartite=1)
+    for index, (eq, residual) in enumerate(residuals):
+        present = residual.free_symbols & unknowns.keys()
+        if not present:
+            raise DyncoError(f"equation `{eq.text}` contains no derivative and no undefined "
+                             "variable, so it determines nothing", eq.loc,
+                             "an algebraic constraint between states needs a DAE solver; "
+                             "define a variable, or remove the equation")
+        graph.add_edges_from((index, u) for u in present)
+    matching = bipartite.maximum_matching(graph, top_nodes=range(len(residuals)))
+    for index, (eq, residual) in enumerate(residuals):
+        if index not in matching:
+            _raise_surplus(flat, residuals, index, matching, unknowns)
+    for unknown, label in unknowns.items():
+        if unknown not in matching:
+            _raise_undetermined(flat, residuals, unknown, label)
+    return {u: _Node(u, residuals[matching[u]][1], None, residuals[matching[u]][0].loc,
+                     unknowns[u])
+            for u in unknowns}
+
+
+def _raise_surplus(flat, residuals, index, matching, unknowns) -> None:
+    eq, residual = residuals[index]
+    present = sorted(unknowns[u] for u in residual.free_symbols & unknowns.keys())
+    for u in residual.free_symbols & unknowns.keys():
+        other = residuals[matching[u]][0] if u in matching else None
+        if other is not None and unknowns[u].startswith("der("):
+            raise DyncoError(
+                f"state {unknowns[u][4:-1]} has two equations: `{other.text}` "
+                f"(line {other.loc.line}) and `{eq.text}`", eq.loc,
+                "each state needs exactly one equation for its derivative")
+    raise DyncoError(f"equation `{eq.text}` is one too many: {', '.join(present)} "
+                     "are already determined by other equations", eq.loc,
+                     "remove it, or declare the unknown it should determine")
+
+
+def _raise_undetermined(flat, residuals, unknown, label) -> None:
+    mentioned = [eq for eq, r in residuals if unknown in r.free_symbols]
+    if label.startswith("der("):
+        state = flat.states[label[4:-1]]
+        if not mentioned:
+            raise DyncoError(f"state {state.name} has no equation", state.loc,
+                             f"add an equation with der({state.name}), e.g. "
+                             f"`der({state.name}) = ...`")
+        where = state.loc
+    else:
+        var = flat.variables[label]
+        if not mentioned:
+            raise DyncoError(f"variable {label} has no definition and appears in no equation",
+                             var.loc, f"give it `expr:` or add an equation for {label}")
+        where = var.loc
+    lines = ", ".join(str(eq.loc.line) for eq in mentioned)
+    raise DyncoError(f"{label} is not determined: the equations it appears in (lines {lines}) "
+                     "are all used for other unknowns", where,
+                     "the model has fewer equations than unknowns")
+
+
+def _system_nodes(systems: list[LinearSystem], to_dummy) -> dict[sympy.Symbol, _Node]:
+    """One node per unknown of each system; each depends on all of the system's inputs
+    and on the other unknowns, so that the system stays one block."""
+    nodes = {}
+    for given in systems:
+        system = replace(given, matrix={k: e.xreplace(to_dummy) for k, e in given.matrix.items()},
+                         rhs=[e.xreplace(to_dummy) for e in given.rhs])
+        unknowns = [derivative_symbol(s) for s in system.states]
+        inputs = sympy.Tuple(*system.expressions(), *unknowns)
+        for unknown, state in zip(unknowns, system.states):
+            nodes[unknown] = _Node(unknown, None, inputs, system.loc, f"der({state})", system)
+    return nodes
+
+
+def _system_block(block: list[_Node]) -> LinearSystem:
+    system = block[0].system
+    if len(block) != system.size or any(node.system is not system for node in block):
+        _raise_loop(block)
+    unknowns = {derivative_symbol(s) for s in system.states}
+    if any(e.free_symbols & unknowns for e in system.expressions()):
+        raise DyncoError(f"algebraic loop: {system.label} depends on its own unknowns",
+                         system.loc, "forces may not depend on accelerations")
+    return system
+
+
+def _solve_in_order(nodes: dict[sympy.Symbol, _Node]) -> list[Block]:
+    """The strongly connected components in topological order, each solved; consecutive
+    assignments form one explicit block."""
+    graph = nx.DiGraph()
+    graph.add_nodes_from(nodes)
+    for sym, node in nodes.items():
+        expr = node.residual if node.residual is not None else node.definition
+        graph.add_edges_from((dep, sym) for dep in expr.free_symbols & nodes.keys()
+                             if dep != sym or node.residual is None)
+    condensed = nx.condensation(graph)
+    blocks: list[Block] = []
+    for block_id in nx.topological_sort(condensed):
+        members = sorted(condensed.nodes[block_id]["members"], key=lambda s: s.name)
+        block = [nodes[m] for m in members]
+        if any(node.system is not None for node in block):
+            blocks.append(_system_block(block))
+        elif blocks and isinstance(blocks[-1], ExplicitBlock):
+            blocks[-1].assignments.extend(_solve_block(block))
+        else:
+            blocks.append(ExplicitBlock(_solve_block(block)))
+    return blocks
+
+
+def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+    if len(block) == 1 and block[0].residual is None:
+        node = block[0]
+        if node.symbol in node.definition.free_symbols:
+            raise DyncoError(f"algebraic loop: {node.label} is defined in terms of itself",
+                             node.loc, "break the loop, or make one of its quantities a state")
+        return [(node.symbol, node.definition)]
+    if any(node.residual is None for node in block) or len(block) > MAX_LINEAR_BLOCK:
+        _raise_loop(block)
+    unknowns = [node.symbol for node in block]
+    try:
+        matrix, rhs = sympy.linear_eq_to_matrix([node.residual for node in block], unknowns)
+    except NonlinearError:
+        matrix = None
+    if matrix is None or any(matrix.has(u) or rhs.has(u) for u in unknowns):
+        if len(block) == 1:
+            node = block[0]
+            raise DyncoError(f"the equation for {node.label} cannot be solved for it: "
+                             f"{node.label} does not appear linearly", node.loc,
+                             f"rewrite the equation so that {node.label} appears linearly, "
+                             "e.g. `der(x) = ...`")
+        _raise_loop(block)
+    if len(block) == 1:
+        if matrix[0, 0] == 0:
+            _raise_singular(block)
+        return [(unknowns[0], rhs[0] / matrix[0, 0])]
+    if matrix.det() == 0:
+        _raise_singular(block)
+    return list(zip(unknowns, matrix.LUsolve(rhs)))
+
+
+def _raise_singular(block: list[_Node]) -> None:
+    raise DyncoError(f"the equations for {', '.join(n.label for n in block)} are singular",
+                     block[0].loc, "they do not determine these unknowns")
+
+
+def _raise_loop(block: list[_Node]) -> None:
+    names = ", ".join(node.label for node in block)
+    raise DyncoError(f"algebraic loop among {names}", block[0].loc,
+                     "each of these is computed from the others; break the cycle, e.g. by "
+                     "making one of them a state or solving the loop by hand")
+
+
+def _order_parameters(flat: FlatModel) -> list[FlatParameter]:
+    free = [p for p in flat.parameters.values() if p.free]
+    dependent = {symbol(p.name): p for p in flat.parameters.values() if not p.free}
+    graph = nx.DiGraph()
+    graph.add_nodes_from(dependent)
+    for sym, par in dependent.items():
+        graph.add_edges_from((dep, sym) for dep in par.value.free_symbols & dependent.keys())
+    try:
+        order = list(nx.lexicographical_topological_sort(graph, key=lambda s: s.name))
+    except nx.NetworkXUnfeasible:
+        cycle = nx.find_cycle(graph)
+        first = dependent[cycle[0][0]]
+        raise DyncoError("parameters defined in a circle: " +
+                         " -> ".join(str(a) for a, _ in cycle), first.loc,
+                         "give one of them a number") from None
+    return free + [dependent[s] for s in order]

@@ -1,0 +1,318 @@
+"""embedded: DerivedModel -> C for a fixed-step loop on controller hardware.
+
+The generated `<m>.c/.h` hold only the model functions (right-hand side, Jacobian,
+outputs) and the `<m>_initialize / <m>_step / <m>_terminate` entry points; the
+integration methods and the dense solves are the hand-written runtime_c/dy_embedded.h and
+dy_dense.h, compiled into `<m>.c` in the model's precision.
+"""
+from __future__ import annotations
+
+import re
+from collections import Counter
+from dataclasses import dataclass, field
+
+import sympy
+from sympy.codegen.ast import float32, real
+
+from dynco.compiler.targets.simulation import _environment, _Printer
+from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.targets.embedded import program as embedded_program
+from dynco.compiler.targets.embedded.opcount import count_operations, scaled
+from dynco.dsl.ir.embedded import METHODS, REALS
+from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.names import c_identifier, c_stem
+from dynco.dsl.source import DyncoError, SourceLoc
+
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h")
+
+
+@dataclass(frozen=True)
+class EmbeddedOptions:
+    method: str = "rk4"
+    dt: float = 1e-3
+    real: str = "double"
+    strict: bool = False
+    newton_iterations: int = 2
+    """Newton steps per implicit Euler step: fixed, so the step time is too."""
+    implicit: tuple[str, ...] | None = None
+    """States solved implicitly by linearly-implicit-euler; None: all of them."""
+    implicit_loc: SourceLoc | None = None
+
+    @property
+    def implicit_method(self) -> bool:
+        return self.method in ("implicit-euler", "linearly-implicit-euler")
+
+
+@dataclass
+class FunctionCost:
+    name: str
+    calls_per_step: int
+    operations: Counter
+
+
+@dataclass
+class EmbeddedCode:
+    """The model-specific files (`files`), the runtime headers they need, and the
+    operation counts of the generated functions, read from their C text."""
+
+    stem: str
+    files: dict[str, str]
+    operations: dict[str, Counter]
+    """Per call: rhs, outputs, clock (the step's own time update), and where there are
+    any jacobian (analytic), evaluate (the program, without its solves), discrete_update."""
+    runtime: tuple[str, ...] = RUNTIME_HEADERS
+    input_names: list[str] = field(default_factory=list)
+    output_names: list[str] = field(default_factory=list)
+
+    def step_costs(self, runtime: dict[str, Counter]) -> tuple[list[FunctionCost], Counter]:
+        """The functions one step calls, and the integration method's own arithmetic.
+
+        `runtime`: what the runtime's functions cost for this model's sizes, as the host
+        harness reports them from dy_costs.h (`--costs`): the step method per step
+        (calls of rhs and jac included), the program's solves per evaluate(), and the
+        difference Jacobian per call (its rhs calls included)."""
+        step = Counter(runtime["step"])
+        calls = {kind: step.pop(kind, 0) for kind in ("rhs", "jac")}
+        evaluate = self.operations.get("evaluate", Counter()) + runtime.get("evaluate", Counter())
+        rhs = self.operations["rhs"] + evaluate
+        functions = [FunctionCost("rhs", calls["rhs"], rhs)]
+        if calls["jac"]:
+            if "jacobian" in runtime:
+                differences = Counter(runtime["jacobian"])
+                jacobian = scaled(rhs, differences.pop("rhs")) + differences
+            else:
+                jacobian = self.operations["jacobian"]
+            functions.append(FunctionCost("jacobian", calls["jac"], jacobian))
+        functions.append(FunctionCost("outputs", 1, self.operations["outputs"] + evaluate))
+        if "discrete_update" in self.operations:  # counted in every step: the worst case
+            functions.append(FunctionCost("discrete_update", 1,
+                                          self.operations["discrete_update"]))
+        return functions, step + self.operations["clock"]
+
+
+def check_options(options: EmbeddedOptions, loc: SourceLoc) -> None:
+    if options.method not in METHODS:
+        raise DyncoError(f"unknown embedded method {options.method!r}", loc,
+                         f"choose one of {', '.join(METHODS)}")
+    if options.real not in REALS:
+        raise DyncoError(f"unknown real type {options.real!r}", loc, "choose float or double")
+    if not options.dt > 0:
+        raise DyncoError(f"the step dt must be positive, got {options.dt:g}", loc,
+                         "give --dt H, e.g. --dt 1/3000 for a 3 kHz loop")
+    if options.newton_iterations < 1:
+        raise DyncoError("implicit Euler needs at least one Newton iteration", loc)
+
+
+class _EmbeddedPrinter(_Printer):
+    """Literals and math functions in the chosen precision (1.5f, sinf in float)."""
+
+    def __init__(self, names: dict[sympy.Symbol, str], single: bool):
+        super().__init__(names)
+        self._single = single
+        if single:
+            self.type_aliases = {**self.type_aliases, real: float32}
+
+    def _number(self, value: float) -> str:
+        text = repr(value)
+        return text + "f" if self._single else text
+
+
+def generate_embedded(model: DerivedModel, output_names: list[str],
+                      options: EmbeddedOptions) -> EmbeddedCode:
+    """`<stem>.h`, `<stem>.c`, `<stem>_host.c` and a Makefile for the embedded loop."""
+    check_options(options, model.loc)
+    if getattr(model, "discrete", None) is not None:
+        _check_sample_steps(model, options)
+    return _Generator(model, output_names, options).code()
+
+
+def _check_sample_steps(model: DerivedModel, options: EmbeddedOptions) -> int:
+    """Fixed steps per base sample period; the period must be a multiple of dt."""
+    ratio = model.discrete.base_period / options.dt
+    steps = round(ratio)
+    if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
+        raise DyncoError(f"the base sample period {model.discrete.base_period:g} s of "
+                         f"{model.name} is not an integer multiple of the step dt = "
+                         f"{options.dt:g} s (ratio {ratio:.6g})", model.discrete.loc,
+                         "choose a --dt that divides every discrete period")
+    return steps
+
+
+class _Generator:
+    def __init__(self, model: DerivedModel, output_names: list[str], options: EmbeddedOptions):
+        self.model = model
+        self.options = options
+        self.stem = c_stem(model.name)
+        self.inputs = [p for p in model.parameters if p.is_input]
+        self.params = [p for p in model.parameters if not p.is_input]
+        self.output_names = output_names
+        self.n = len(model.states)
+        self.implicit = self._implicit_states()
+        names: dict[sympy.Symbol, str] = {TIME: "t"}
+        names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
+        names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(self.params)})
+        names.update({symbol(p.name): f"u->{c_identifier(p.name)}" for p in self.inputs})
+        # discrete states live in p after the parameters, as in the simulation target
+        self.discrete = model.discrete.states if model.discrete is not None else []
+        names.update({symbol(d.name): f"p[{len(self.params) + j}]"
+                      for j, d in enumerate(self.discrete)})
+        if model.program is not None:
+            names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
+        self.printer = _EmbeddedPrinter(names, single=options.real == "float")
+        self._check_parameters_independent_of_inputs()
+
+    def _implicit_states(self) -> list[int]:
+        if self.options.method != "linearly-implicit-euler":
+            return []
+        if self.options.implicit is None:
+            return list(range(self.n))
+        index = {s.name: i for i, s in enumerate(self.model.states)}
+        for name in self.options.implicit:
+            if name not in index:
+                raise DyncoError(f"{name!r} in the implicit group is not a state of "
+                                 f"{self.model.name}", self.options.implicit_loc or self.model.loc,
+                                 "states: " + ", ".join(index))
+        return sorted(index[name] for name in self.options.implicit)
+
+    def _check_parameters_independent_of_inputs(self) -> None:
+        inputs = {symbol(p.name) for p in self.inputs}
+        for par in self.params:
+            if par.value.free_symbols & inputs:
+                raise DyncoError(f"parameter {par.name} is computed from an input; the "
+                                 "embedded target holds parameters fixed during a step",
+                                 par.loc, "compute it as a variable instead")
+
+    # -- C text ---------------------------------------------------------------
+    def block(self, block: CodeBlock, target: str) -> dict:
+        temps = [(self.printer.doprint(s), self.printer.doprint(e)) for s, e in block.temporaries]
+        results = [(target.format(slot=slot), self.printer.doprint(e))
+                   for slot, e in block.results]
+        used = " ".join(e for _, e in temps + results)
+        return {"temps": temps, "results": results,
+                "uses_t": _uses(used, "t"), "uses_x": "x[" in used,
+                "uses_p": "p[" in used, "uses_u": "u->" in used,
+                "operations": count_operations([e for _, e in temps + results])}
+
+    def output_block(self) -> CodeBlock:
+        slots = {i: c_identifier(name) for i, name in enumerate(self.output_names)}
+        return _select(self.model.columns, slots)
+
+    def code(self) -> EmbeddedCode:
+        opts = self.options
+        upper = self.stem.upper()
+        rhs = self.block(self.model.rhs, "xdot[{slot}]")
+        program = self._program_context()
+        fd = self._fd_context() if program is not None and opts.implicit_method else None
+        jac = self.block(self.model.jacobian, "J[{slot}]") \
+            if opts.implicit_method and program is None else None
+        outputs = self.block(self.output_block(), "y->{slot}")
+        start = self.block(self.model.start, "x[{slot}]")
+        clock = f"({self.stem}_real)s->tick * {upper}_DT"
+        slot = {p.name: i for i, p in enumerate(self.params)}
+        dependent = [(f"p[{slot[self.model.parameters[i].name]}]", self.printer.doprint(e))
+                     for i, e in self.model.dependent if not self.model.parameters[i].is_input]
+        input_defaults = [(c_identifier(p.name), self.printer.doprint(p.value))
+                          for p in self.inputs]
+        context = dict(
+            stem=self.stem, upper=upper, m=self.model, opts=opts, n=self.n,
+            real="float" if opts.real == "float" else "double",
+            fabs="fabsf" if opts.real == "float" else "fabs",
+            sqrt="sqrtf" if opts.real == "float" else "sqrt",
+            dt=self.printer._number(float(opts.dt)), dt_value=float(opts.dt),
+            params=self.params, inputs=self.inputs, output_names=self.output_names,
+            c_identifier=c_identifier, c_string=lambda text: '"' + text + '"',
+            defaults=[self._default(p.value) for p in self.params],
+            input_defaults=input_defaults,
+            inputs_use_p=any("p[" in value for _, value in input_defaults),
+            dependent=dependent, rhs=rhs, jac=jac, outputs=outputs, start=start,
+            implicit=self.implicit, step=self._step(), clock=clock,
+            output_format="%.9g" if opts.real == "float" else "%.17g",
+            default_steps=max(1, round(self.model.experiment.stop_time / opts.dt)),
+            discrete=self._discrete_context(),
+            program=program, fd=fd,
+            runtime_headers=" ".join(RUNTIME_HEADERS),
+        )
+        env = _environment()
+        files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
+                 f"{self.stem}.c": env.get_template("embedded.c.j2").render(context),
+                 f"{self.stem}_host.c": env.get_template("embedded_host.c.j2").render(context),
+                 "Makefile": env.get_template("embedded_makefile.j2").render(context)}
+        operations = {"rhs": rhs["operations"], "outputs": outputs["operations"],
+                      "clock": count_operations([clock])}
+        if jac is not None:
+            operations["jacobian"] = jac["operations"]
+        if program is not None:
+            operations["evaluate"] = program["operations"]
+        if context["discrete"] is not None:
+            operations["discrete_update"] = context["discrete"]["update_block"]["operations"]
+        return EmbeddedCode(self.stem, files, operations,
+                            input_names=[p.name for p in self.inputs],
+                            output_names=list(self.output_names))
+
+    def _program_context(self) -> dict | None:
+        if self.model.program is None:
+            return None
+        return embedded_program.program_context(
+            self.printer, self.model.program, "float" if self.options.real == "float" else "double")
+
+    def _fd_context(self) -> dict:
+        """The difference Jacobian's column groups as flat C arrays, and its increments."""
+        groups = embedded_program.fd_groups(self.model, self.implicit or list(range(self.n)))
+        columns = [c for group_columns, _ in groups for c in group_columns]
+        entries = [e for _, group_entries in groups for e in group_entries]
+        return dict(
+            groups=len(groups), columns=columns, entries=entries,
+            column_start=_offsets([len(c) for c, _ in groups]),
+            entry_start=_offsets([len(e) for _, e in groups]),
+            scale=[self.printer._number(float(s.nominal)) for s in self.model.states],
+            epsilon=embedded_program.FD_EPSILON[self.options.real])
+
+    def _discrete_context(self) -> dict | None:
+        """Start and update code of the discrete states, and their schedule in steps."""
+        if not self.discrete:
+            return None
+        offset = len(self.params)
+        return dict(
+            n=len(self.discrete), offset=offset,
+            steps=_check_sample_steps(self.model, self.options),
+            every=[str(n) for n in self.model.discrete.every],
+            names=[c_identifier(d.name) for d in self.discrete],
+            start_block=self.block(self.model.discrete_start, f"p[{offset} + {{slot}}]"),
+            update_block=self.block(self.model.discrete_update, "next[{slot}]"))
+
+    def _default(self, value: sympy.Expr) -> str:
+        return self.printer._number(float(value)) if not value.free_symbols else "0"
+
+    def _step(self) -> dict:
+        """The runtime's step function and the sizes its dy_costs.h macros take."""
+        n, method = self.n, self.options.method
+        work = f"{n}, {len(self.implicit)}" if method == "linearly-implicit-euler" else f"{n}"
+        costs = f"{n}, {self.options.newton_iterations}" if method == "implicit-euler" else work
+        return {"function": "dy_step_" + method.replace("-", "_"), "work_sizes": work,
+                "cost_sizes": costs}
+
+
+def _offsets(sizes: list[int]) -> list[int]:
+    """Start indices of consecutive runs of `sizes`, and the end."""
+    starts = [0]
+    for size in sizes:
+        starts.append(starts[-1] + size)
+    return starts
+
+
+def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:
+    """The results of `block` in `slots`, renamed, with only the temporaries they need."""
+    results = [(slots[slot], e) for slot, e in block.results if slot in slots]
+    needed: set[sympy.Symbol] = set()
+    pending = set().union(*(e.free_symbols for _, e in results)) if results else set()
+    definitions = dict(block.temporaries)
+    while pending:
+        sym = pending.pop()
+        if sym in definitions and sym not in needed:
+            needed.add(sym)
+            pending |= definitions[sym].free_symbols
+    return CodeBlock([(s, e) for s, e in block.temporaries if s in needed], results)
+
+
+def _uses(text: str, name: str) -> bool:
+    return re.search(rf"(?<![\w>.]){name}\b", text) is not None

@@ -1,0 +1,265 @@
+"""The YAML front end: a model file (and the component files it names) -> ModelIR."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import sympy
+from yaml.nodes import MappingNode, Node, SequenceNode
+
+from dynco.dsl.expr import parse_equation, parse_expression, symbol
+from dynco.dsl.ir import model as ir
+from dynco.dsl.resolve import Resolution, resolve_component
+from dynco.dsl.source import DyncoError, SourceLoc
+from dynco.dsl.yaml.analysis import read_lyapunov_section, read_operating_points
+from dynco.dsl.yaml.blocks import read_blocks
+from dynco.dsl.yaml.embedded import read_embedded_section
+from dynco.dsl.yaml.nodes import NodeReader, node_loc
+from dynco.dsl.yaml_guard import compose_file
+from dynco.features.multibody.reader import read_multibody_section
+
+TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
+                  "equations", "components", "connect", "experiment", "multibody", "embedded",
+                  "lyapunov", "operating_points", "discrete", "blocks")
+PARAMETER_KEYS = ("value", "unit", "doc")
+INPUT_KEYS = ("value", "unit", "doc")
+STATE_KEYS = ("start", "unit", "doc", "nominal")
+VARIABLE_KEYS = ("expr", "unit", "doc")
+OUTPUT_KEYS = ("expr", "unit")
+COMPONENT_KEYS = ("model", "parameters", "start", "doc")
+CONNECT_KEYS = ("from", "to")
+DISCRETE_KEYS = ("period", "rate", "states", "update", "doc")
+DISCRETE_STATE_KEYS = ("start", "unit", "doc")
+EXPERIMENT_KEYS = ("stop_time", "rtol", "atol", "output_interval", "solver", "max_step")
+SOLVERS = ("bdf", "adams")
+
+
+def load_model_file(path: str | Path) -> ir.ModelIR:
+    """Parse a model file and every component file it includes."""
+    return _Reader().read(Path(path), stack=())
+
+
+class _Reader:
+    """Reads files once each; `stack` is the chain of files being included."""
+
+    def __init__(self) -> None:
+        self._done: dict[Path, ir.ModelIR] = {}
+
+    def read(self, path: Path, stack: tuple[Path, ...]) -> ir.ModelIR:
+        resolved = path.resolve()
+        if resolved in self._done:
+            return self._done[resolved]
+        root = _compose(path)
+        model = _Model(self, path, stack + (resolved,)).build(root)
+        self._done[resolved] = model
+        return model
+
+
+def _compose(path: Path) -> MappingNode:
+    root = compose_file(path)
+    if not isinstance(root, MappingNode):
+        raise DyncoError("a model file must be a mapping with a `model:` key",
+                         node_loc(str(path), root) if root else SourceLoc(str(path), 1, 1))
+    return root
+
+
+class _Model(NodeReader):
+    """Turns the node tree of one file into a ModelIR."""
+
+    def __init__(self, reader: _Reader, path: Path, stack: tuple[Path, ...]):
+        super().__init__(str(path))
+        self.reader = reader
+        self.path = path
+        self.stack = stack
+        self.resolutions: tuple[Resolution, ...] = ()
+
+    # -- sections -----------------------------------------------------------
+    def build(self, root: MappingNode) -> ir.ModelIR:
+        sections = {key: (key_node, value) for key, key_node, value in
+                    self.entries(root, "the model file", TOP_LEVEL_KEYS)}
+        if "model" not in sections:
+            raise DyncoError("the model file has no `model:` key naming the model",
+                             self.loc(root), "start the file with `model: MyModel`")
+        name = self.text(sections["model"][1], "the model name")
+        model = ir.ModelIR(name=name, loc=self.loc(sections["model"][1]))
+        for key, (_, node) in sections.items():
+            if key != "model":
+                getattr(self, f"read_{key}")(model, node)
+        files = [str(p) for p in self.stack[-1:]]
+        for component in model.components.values():
+            files.extend(f for f in component.model.sources if f not in files)
+            model.resolutions += component.model.resolutions
+        model.sources = tuple(files)
+        model.resolutions = tuple(dict.fromkeys(self.resolutions + model.resolutions))
+        return model
+
+    def read_doc(self, model: ir.ModelIR, node: Node) -> None:
+        model.doc = self.text(node, "doc")
+
+    def read_parameters(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "parameters"):
+            fields, loc = self.fields(value, f"parameter {name}", PARAMETER_KEYS, "value")
+            if "value" not in fields:
+                raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
+                                 "write `value: <number>`")
+            model.parameters[name] = ir.Parameter(
+                name, self.value_expr(fields, "value", f"parameter {name}"),
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_inputs(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "inputs"):
+            fields, _ = self.fields(value, f"input {name}", INPUT_KEYS, "value")
+            model.inputs[name] = ir.Input(
+                name, self.value_expr(fields, "value", f"input {name}"),
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_states(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "states"):
+            fields, _ = self.fields(value, f"state {name}", STATE_KEYS, "start")
+            start = self.value_expr(fields, "start", f"state {name}")
+            model.states[name] = ir.State(
+                name, sympy.Integer(0) if start is None else start,
+                self.unit(fields, name), self.doc(fields, name), self.loc(key_node),
+                self.nominal(fields, name))
+
+    def read_variables(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "variables"):
+            fields, _ = self.fields(value, f"variable {name}", VARIABLE_KEYS, "expr")
+            expr = self.expression(fields["expr"], f"variable {name}") if "expr" in fields else None
+            model.variables[name] = ir.Variable(
+                name, expr, self.unit(fields, name), self.doc(fields, name), self.loc(key_node))
+
+    def read_outputs(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "outputs"):
+            fields, _ = self.fields(value, f"output {name}", OUTPUT_KEYS, "expr")
+            if "expr" not in fields:
+                raise DyncoError(f"output {name!r} has no expression", self.loc(key_node),
+                                 f"write `{name}: <expression>`")
+            model.outputs[name] = ir.Output(
+                name, self.expression(fields["expr"], f"output {name}"),
+                self.unit(fields, name), self.loc(key_node))
+
+    def read_equations(self, model: ir.ModelIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("equations must be a list (- lhs = rhs)", self.loc(node))
+        for item in node.value:
+            text = self.text(item, "an equation")
+            lhs, rhs = parse_equation(text, self.loc(item))
+            model.equations.append(ir.Equation(lhs, rhs, text, self.loc(item)))
+
+    def read_components(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "components"):
+            fields, _ = self.fields(value, f"component {name}", COMPONENT_KEYS, "model")
+            if "model" not in fields:
+                raise DyncoError(f"component {name!r} names no model file", self.loc(key_node),
+                                 "write `model: path/to/model.yaml`")
+            sub = self.include(fields["model"])
+            model.components[name] = ir.Component(
+                name, sub, self.overrides(fields.get("parameters"), f"parameters of {name}"),
+                self.overrides(fields.get("start"), f"start values of {name}"), self.loc(key_node))
+
+    def overrides(self, node: Node | None, what: str) -> dict[str, ir.Override]:
+        if node is None:
+            return {}
+        return {key: ir.Override(self.expression(value, f"{key} in {what}"), self.loc(key_node))
+                for key, key_node, value in self.entries(node, what)}
+
+    def include(self, node: Node) -> ir.ModelIR:
+        target = self.text(node, "a component's model file")
+        path = resolve_component(self.path, target)
+        if path is None:
+            raise DyncoError(f"component model file {target!r} not found", self.loc(node),
+                             f"paths are relative to {self.path.parent}/ or to the model library")
+        if path.resolve() in self.stack:
+            chain = " -> ".join(p.name for p in self.stack + (path.resolve(),))
+            raise DyncoError(f"model file includes itself: {chain}", self.loc(node),
+                             "a component may not contain the model that contains it")
+        self.resolutions += (Resolution(str(self.path.resolve()), target, str(path.resolve())),)
+        return self.reader.read(path, self.stack)
+
+    def read_connect(self, model: ir.ModelIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("connect must be a list of `source -> target`", self.loc(node))
+        for item in node.value:
+            model.connections.append(self.connection(item))
+
+    def connection(self, item: Node) -> ir.Connection:
+        if isinstance(item, MappingNode):
+            fields = {key: value for key, _, value in self.entries(item, "a connection", CONNECT_KEYS)}
+            if set(fields) != set(CONNECT_KEYS):
+                raise DyncoError("a connection needs both `from` and `to`", self.loc(item))
+            ends = [fields["from"], fields["to"]]
+            return ir.Connection(self.text(ends[0], "from"), self.text(ends[1], "to"),
+                                 self.loc(ends[0]))
+        text = self.text(item, "a connection")
+        parts = [part.strip() for part in text.split("->")]
+        if len(parts) != 2 or not all(parts):
+            raise DyncoError(f"cannot read connection {text!r}", self.loc(item),
+                             "write `source -> component.input`, e.g. `ctrl.u -> plant.u`")
+        return ir.Connection(parts[0], parts[1], self.loc(item))
+
+    def read_multibody(self, model: ir.ModelIR, node: Node) -> None:
+        model.multibody = read_multibody_section(self, node)
+
+    def read_embedded(self, model: ir.ModelIR, node: Node) -> None:
+        model.embedded = read_embedded_section(self, node)
+
+    def read_lyapunov(self, model: ir.ModelIR, node: Node) -> None:
+        model.lyapunov = read_lyapunov_section(self, node)
+
+    def read_operating_points(self, model: ir.ModelIR, node: Node) -> None:
+        model.operating_points = read_operating_points(self, node)
+
+    def read_discrete(self, model: ir.ModelIR, node: Node) -> None:
+        for name, key_node, value in self.entries(node, "discrete"):
+            fields, loc = self.fields(value, f"discrete block {name}", DISCRETE_KEYS, "period")
+            model.discrete[name] = self.discrete_clock(name, fields, self.loc(key_node))
+
+    def discrete_clock(self, name: str, fields: dict[str, Node], loc: SourceLoc
+                       ) -> ir.DiscreteClock:
+        if ("period" in fields) == ("rate" in fields):
+            raise DyncoError(f"discrete block {name!r} needs exactly one of `period` (s) and "
+                             "`rate` (Hz)", loc, "e.g. `period: 1/3000` or `rate: 3000`")
+        key = "period" if "period" in fields else "rate"
+        number = self.number(fields[key], f"{key} of discrete block {name}")
+        if not number > 0:
+            raise DyncoError(f"{key} of discrete block {name!r} must be positive, got "
+                             f"{number:g}", self.loc(fields[key]))
+        period = number if key == "period" else 1.0 / number
+        states: dict[str, ir.State] = {}
+        if "states" in fields:
+            for st_name, st_key, st_value in self.entries(fields["states"],
+                                                          f"states of discrete block {name}"):
+                st_fields, _ = self.fields(st_value, f"discrete state {st_name}",
+                                           DISCRETE_STATE_KEYS, "start")
+                start = self.value_expr(st_fields, "start", f"discrete state {st_name}")
+                states[st_name] = ir.State(
+                    st_name, sympy.Integer(0) if start is None else start,
+                    self.unit(st_fields, st_name), self.doc(st_fields, st_name),
+                    self.loc(st_key))
+        updates: dict[str, ir.Equation] = {}
+        if "update" in fields:
+            for st_name, st_key, expr_node in self.entries(fields["update"],
+                                                           f"update of discrete block {name}"):
+                text = self.text(expr_node, f"the update of {st_name}")
+                expr = parse_expression(text, self.loc(expr_node))
+                updates[st_name] = ir.Equation(symbol(st_name), expr,
+                                               f"{st_name}(k+1) = {text}", self.loc(st_key))
+        return ir.DiscreteClock(name, period, states, updates, loc, self.loc(fields[key]))
+
+    def read_blocks(self, model: ir.ModelIR, node: Node) -> None:
+        model.blocks = read_blocks(self, node)
+
+    def read_experiment(self, model: ir.ModelIR, node: Node) -> None:
+        exp = model.experiment
+        for key, _, value in self.entries(node, "experiment", EXPERIMENT_KEYS):
+            if key == "solver":
+                solver = self.text(value, "solver").lower()
+                if solver not in SOLVERS:
+                    raise DyncoError(f"unknown solver {solver!r}", self.loc(value),
+                                     f"choose one of {', '.join(SOLVERS)}")
+                exp.solver = solver
+                continue
+            number = self.number(value, key)
+            if number <= 0:
+                raise DyncoError(f"{key} must be positive, got {number:g}", self.loc(value))
+            setattr(exp, key, number)

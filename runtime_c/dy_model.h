@@ -1,0 +1,89 @@
+/* dy_model.h - the contract between a generated <m>_model.c and the
+ * hand-written simulation drivers in runtime_c/.
+ *
+ * A generated model file fills one dy_model descriptor by designated initializers
+ * and exposes it through dy_main_model(): a field it leaves out is 0 or NULL, which
+ * each field's comment says how to read. Every function takes caller-owned arrays;
+ * none allocates.
+ */
+#ifndef DY_MODEL_H
+#define DY_MODEL_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct dy_model {
+    const char *name;
+    int n_states;
+    int n_params;    /* independent parameters first, then dependent ones   */
+    int n_free_params; /* the first n_free_params may be set with --param  */
+    int n_columns;   /* CSV columns after time: outputs, states, variables  */
+
+    const char *const *state_names;   /* [n_states], flattened dotted names */
+    const char *const *param_names;   /* [n_params]                          */
+    const double *param_defaults;     /* [n_params]; dependent ones unused   */
+    const char *const *column_names;  /* [n_columns]                         */
+
+    /* experiment defaults, overridable on the command line */
+    double stop_time;
+    double rtol;
+    double atol;
+    double output_interval;
+    int use_adams;                    /* 0: BDF + Newton + dense, 1: Adams   */
+
+    /* p[n_free_params..n_params) from p[0..n_free_params) */
+    void (*dependent_params)(double *p);
+    /* x0[n_states] at the start time 0 */
+    void (*start)(const double *p, double *x0);
+    /* xdot[n_states] = f(t, x, p) */
+    void (*rhs)(double t, const double *x, const double *p, double *xdot);
+    /* J = df/dx, dense, column-major n_states x n_states; J arrives zeroed and
+     * only the structurally nonzero entries (jac_row below) are written. NULL:
+     * the solver takes difference quotients */
+    void (*jac)(double t, const double *x, const double *p, double *J);
+    /* y[n_columns]: the CSV row after time */
+    void (*columns)(double t, const double *x, const double *p, double *y);
+
+    /* [n_states] or NULL (all 1): state i gets absolute tolerance
+     * atol * state_nominal[i], like Modelica's nominal attribute, so states
+     * in Pa and in m can share one --atol */
+    const double *state_nominal;
+
+    /* largest step CVODE may take; 0: no limit */
+    double max_step;
+
+    /* Discrete (sampled) states, held between samples. They live in
+     * p[n_params .. n_params + n_discrete), so the caller allocates p with
+     * n_params + n_discrete slots. Samples are at t_k = k * base_period for
+     * k = 1, 2, ...; state j is updated at the ticks k that are multiples of
+     * discrete_every[j]. n_discrete 0: no samples, the rest unused (0). */
+    int n_discrete;
+    double base_period;
+    const int *discrete_every;        /* [n_discrete]                        */
+    /* p[n_params + j] = start value of discrete state j, from p[0..n_params) */
+    void (*discrete_start)(double *p);
+    /* at the sample t = tick * base_period: computes every next value from the
+     * current t, x and p first, then writes those due at this tick */
+    void (*discrete_update)(double t, const double *x, double *p, long tick);
+
+    /* the first n_outputs columns are the model's top-level outputs; with
+     * --outputs-only the driver writes just those */
+    int n_outputs;
+
+    /* The structural nonzeros of J, by compressed sparse columns: the rows of column
+     * j, ascending, are jac_row[jac_column_start[j] .. jac_column_start[j + 1]), and
+     * jac_nnz = jac_column_start[n_states]. NULL when jac is NULL. */
+    int jac_nnz;
+    const int *jac_column_start;      /* [n_states + 1]                      */
+    const int *jac_row;               /* [jac_nnz]                           */
+} dy_model;
+
+/* Defined by the generated <m>_model.c. */
+const dy_model *dy_main_model(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DY_MODEL_H */
