@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import sympy
 
 from dynco.compiler.ir.flat import FlatParameter, FlatState
+from dynco.compiler.ir.layout import Layout
 from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
 from dynco.compiler.ir.system import DiscreteSchedule
 from dynco.dsl.ir import model as ir
@@ -72,11 +73,13 @@ class DerivedModel:
     """Slots are column-major indices row + n*col of the structurally nonzero entries."""
     columns: CodeBlock
     experiment: ir.Experiment
+    layout: Layout
+    """Where every target stores each symbol the code blocks read."""
     program: Program | None = None
     """Set when linear systems are solved numerically: rhs and columns then read the
     program's values, and there is no analytic Jacobian (the solver differences)."""
     discrete: DiscreteSchedule | None = None
-    """Sampled blocks: their states live in p after the parameters (slot len(parameters)+j)."""
+    """Sampled blocks; their states are the layout's DISCRETE slots."""
     discrete_start: CodeBlock | None = None
     """Start values of the discrete states from the parameters (slot j: state j)."""
     discrete_update: CodeBlock | None = None

@@ -6,6 +6,7 @@ import sympy
 from dynco.compiler.ir.code import CodeBlock, DerivedModel
 from dynco.compiler.ir.system import OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
+from dynco.compiler.phases.derive.layout import storage_layout
 from dynco.compiler.phases.derive.program import program_blocks
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError
@@ -30,7 +31,9 @@ def derive(ode: OdeSystem) -> DerivedModel:
         dependent=[(i, p.value) for i, p in enumerate(params) if i >= n_free],
         start=shared_subexpressions(list(enumerate(s.start for s in ode.states))),
         rhs=rhs, jacobian=jacobian, columns=column_block,
-        experiment=ode.experiment, program=program,
+        experiment=ode.experiment,
+        layout=storage_layout(ode.states, params, n_free, ode.discrete, program),
+        program=program,
         **_discrete_blocks(ode, program, values))
 
 
