@@ -34,7 +34,7 @@ int main(void) {
     struct timespec a, b;
     long i, calls = %(calls)d;
     int k;
-    for (k = 0; k < m->n_params; ++k) p[k] = m->param_defaults[k];
+    for (k = 0; k < m->n_params + m->n_inputs; ++k) p[k] = m->param_defaults[k];
     for (k = 0; k < m->n_states; ++k) x[k] = 0.1 * (k + 1);
     clock_gettime(CLOCK_MONOTONIC, &a);
     for (i = 0; i < calls; ++i) { x[0] += 1e-12; m->rhs(0.0, x, p, f); sink += f[m->n_states - 1]; }

@@ -90,6 +90,12 @@ static const char *shortest(char *buf, size_t size, double v)
     return buf;
 }
 
+/* the slot in p of the i-th settable parameter (dy_model.h) */
+static int free_param(const dy_model *m, int i)
+{
+    return m->free_params ? m->free_params[i] : i;
+}
+
 static void print_usage(FILE *out, const char *prog, const dy_model *m)
 {
     char t[32], r[32], a[32], h[32], value[32];
@@ -115,8 +121,8 @@ static void print_usage(FILE *out, const char *prog, const dy_model *m)
                                      : "stop time / 500",
             m->use_adams ? "--adams" : "--bdf");
     for (i = 0; i < m->n_free_params; ++i)
-        fprintf(out, "  %s = %s\n", m->param_names[i],
-                shortest(value, sizeof value, m->param_defaults[i]));
+        fprintf(out, "  %s = %s\n", m->param_names[free_param(m, i)],
+                shortest(value, sizeof value, m->param_defaults[free_param(m, i)]));
     if (m->n_free_params == 0)
         fputs("  (none)\n", out);
 }
@@ -126,7 +132,7 @@ static void list_free_params(const dy_model *m)
     int i;
     fputs("; settable parameters:", stderr);
     for (i = 0; i < m->n_free_params; ++i)
-        fprintf(stderr, "%s %s", i ? "," : "", m->param_names[i]);
+        fprintf(stderr, "%s %s", i ? "," : "", m->param_names[free_param(m, i)]);
     if (m->n_free_params == 0)
         fputs(" (none)", stderr);
     fputc('\n', stderr);
@@ -173,10 +179,19 @@ static int parse_digits(const char *text, int *out)
     return 0;
 }
 
+static int settable(const dy_model *m, int slot)
+{
+    int i;
+    for (i = 0; i < m->n_free_params; ++i)
+        if (free_param(m, i) == slot)
+            return 1;
+    return 0;
+}
+
 static int find_param(const dy_model *m, const char *name, size_t len)
 {
     int i;
-    for (i = 0; i < m->n_params; ++i)
+    for (i = 0; i < m->n_params + m->n_inputs; ++i)
         if (strlen(m->param_names[i]) == len &&
             strncmp(m->param_names[i], name, len) == 0)
             return i;
@@ -193,7 +208,7 @@ static int parse_param(const dy_model *m, const char *text, double *p)
         return -1;
     }
     i = find_param(m, text, len);
-    if (i < 0 || i >= m->n_free_params) {
+    if (i < 0 || !settable(m, i)) {
         fprintf(stderr, "dynco: %s parameter '%.*s'",
                 i < 0 ? "unknown" : "cannot set the dependent", (int)len, text);
         list_free_params(m);
@@ -759,8 +774,9 @@ int main(int argc, char **argv)
 {
     const dy_model *m = dy_main_model();
     options o;
-    /* discrete states live after the parameters (dy_model.h) */
-    double *p = malloc(((size_t)m->n_params + (size_t)m->n_discrete + 1) * sizeof *p);
+    /* inputs and discrete states live after the parameters (dy_model.h) */
+    size_t n_named = (size_t)m->n_params + (size_t)m->n_inputs;
+    double *p = malloc((n_named + (size_t)m->n_discrete + 1) * sizeof *p);
     FILE *out = stdout;
     int status;
 
@@ -768,8 +784,8 @@ int main(int argc, char **argv)
         fputs("dynco: out of memory\n", stderr);
         return EXIT_IO;
     }
-    if (m->n_params > 0)
-        memcpy(p, m->param_defaults, (size_t)m->n_params * sizeof *p);
+    if (n_named > 0)
+        memcpy(p, m->param_defaults, n_named * sizeof *p);
     memset(&o, 0, sizeof o);
     o.stop_time = m->stop_time;
     o.rtol = m->rtol;

@@ -16,13 +16,20 @@ extern "C" {
 typedef struct dy_model {
     const char *name;
     int n_states;
-    int n_params;    /* independent parameters first, then dependent ones   */
-    int n_free_params; /* the first n_free_params may be set with --param  */
+    /* p holds the parameters, at the slots every target gives them (independent
+     * ones first, then dependent ones), then the inputs, which a simulation holds
+     * constant, then the discrete states (below) */
+    int n_params;
+    int n_inputs;
     int n_columns;   /* CSV columns after time: outputs, states, variables  */
+    /* the --param settable entries of p, in declaration order: p[free_params[i]];
+     * free_params NULL: the first n_free_params */
+    int n_free_params;
+    const int *free_params;
 
     const char *const *state_names;   /* [n_states], flattened dotted names */
-    const char *const *param_names;   /* [n_params]                          */
-    const double *param_defaults;     /* [n_params]; dependent ones unused   */
+    const char *const *param_names;   /* [n_params + n_inputs]               */
+    const double *param_defaults;     /* [n_params + n_inputs]; dependent ones unused */
     const char *const *column_names;  /* [n_columns]                         */
 
     /* experiment defaults, overridable on the command line */
@@ -32,7 +39,7 @@ typedef struct dy_model {
     double output_interval;
     int use_adams;                    /* 0: BDF + Newton + dense, 1: Adams   */
 
-    /* p[n_free_params..n_params) from p[0..n_free_params) */
+    /* the dependent entries of p from the settable ones */
     void (*dependent_params)(double *p);
     /* x0[n_states] at the start time 0 */
     void (*start)(const double *p, double *x0);
@@ -54,14 +61,14 @@ typedef struct dy_model {
     double max_step;
 
     /* Discrete (sampled) states, held between samples. They live in
-     * p[n_params .. n_params + n_discrete), so the caller allocates p with
-     * n_params + n_discrete slots. Samples are at t_k = k * base_period for
+     * p[n_params + n_inputs + j], so the caller allocates p with
+     * n_params + n_inputs + n_discrete slots. Samples are at t_k = k * base_period for
      * k = 1, 2, ...; state j is updated at the ticks k that are multiples of
      * discrete_every[j]. n_discrete 0: no samples, the rest unused (0). */
     int n_discrete;
     double base_period;
     const int *discrete_every;        /* [n_discrete]                        */
-    /* p[n_params + j] = start value of discrete state j, from p[0..n_params) */
+    /* start value of discrete state j, from the parameters and inputs */
     void (*discrete_start)(double *p);
     /* at the sample t = tick * base_period: computes every next value from the
      * current t, x and p first, then writes those due at this tick */

@@ -20,12 +20,12 @@ int main(int argc, char **argv)
 {
     const dy_model *m = dy_main_model();
     int n = m->n_states, i;
-    double *p = calloc((size_t)(m->n_params + m->n_discrete + 1), sizeof *p);
+    double *p = calloc((size_t)(m->n_params + m->n_inputs + m->n_discrete + 1), sizeof *p);
     double *x = calloc((size_t)n + 1, sizeof *x);
     double *J = calloc((size_t)(n * n + 1), sizeof *J);
     if (!p || !x || !J || argc != n + 2 || !m->jac)
         return 2;
-    for (i = 0; i < m->n_params; ++i)
+    for (i = 0; i < m->n_params + m->n_inputs; ++i)
         p[i] = m->param_defaults[i];
     if (m->dependent_params)
         m->dependent_params(p);

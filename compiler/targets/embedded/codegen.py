@@ -7,19 +7,19 @@ dy_dense.h, compiled into `<m>.c` in the model's precision.
 """
 from __future__ import annotations
 
-import re
 from collections import Counter
 from dataclasses import dataclass, field
 
 import sympy
-from sympy.codegen.ast import float32, real
 
-from dynco.compiler.targets.simulation import _environment, _Printer
 from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.ir.layout import DISCRETE, INPUT, PARAMETER, STATE, WORK, Layout
+from dynco.compiler.targets.c_printer import Access, CPrinter
+from dynco.compiler.targets.simulation import _environment
 from dynco.compiler.targets.embedded import program as embedded_program
 from dynco.compiler.targets.embedded.opcount import count_operations, scaled
 from dynco.dsl.ir.embedded import METHODS, REALS
-from dynco.dsl.expr import TIME, symbol
+from dynco.dsl.expr import symbol
 from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -103,20 +103,6 @@ def check_options(options: EmbeddedOptions, loc: SourceLoc) -> None:
         raise DyncoError("implicit Euler needs at least one Newton iteration", loc)
 
 
-class _EmbeddedPrinter(_Printer):
-    """Literals and math functions in the chosen precision (1.5f, sinf in float)."""
-
-    def __init__(self, names: dict[sympy.Symbol, str], single: bool):
-        super().__init__(names)
-        self._single = single
-        if single:
-            self.type_aliases = {**self.type_aliases, real: float32}
-
-    def _number(self, value: float) -> str:
-        text = repr(value)
-        return text + "f" if self._single else text
-
-
 def generate_embedded(model: DerivedModel, output_names: list[str],
                       options: EmbeddedOptions) -> EmbeddedCode:
     """`<stem>.h`, `<stem>.c`, `<stem>_host.c` and a Makefile for the embedded loop."""
@@ -148,17 +134,8 @@ class _Generator:
         self.output_names = output_names
         self.n = len(model.states)
         self.implicit = self._implicit_states()
-        names: dict[sympy.Symbol, str] = {TIME: "t"}
-        names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
-        names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(self.params)})
-        names.update({symbol(p.name): f"u->{c_identifier(p.name)}" for p in self.inputs})
-        # discrete states live in p after the parameters, as in the simulation target
         self.discrete = model.discrete.states if model.discrete is not None else []
-        names.update({symbol(d.name): f"p[{len(self.params) + j}]"
-                      for j, d in enumerate(self.discrete)})
-        if model.program is not None:
-            names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
-        self.printer = _EmbeddedPrinter(names, single=options.real == "float")
+        self.printer = CPrinter(model.layout, _access(model.layout), options.real)
         self._check_parameters_independent_of_inputs()
 
     def _implicit_states(self) -> list[int]:
@@ -184,14 +161,10 @@ class _Generator:
 
     # -- C text ---------------------------------------------------------------
     def block(self, block: CodeBlock, target: str) -> dict:
-        temps = [(self.printer.doprint(s), self.printer.doprint(e)) for s, e in block.temporaries]
-        results = [(target.format(slot=slot), self.printer.doprint(e))
-                   for slot, e in block.results]
-        used = " ".join(e for _, e in temps + results)
-        return {"temps": temps, "results": results,
-                "uses_t": _uses(used, "t"), "uses_x": "x[" in used,
-                "uses_p": "p[" in used, "uses_u": "u->" in used,
-                "operations": count_operations([e for _, e in temps + results])}
+        printed = self.printer.block(block)
+        printed["results"] = [(target.format(slot=slot), e) for slot, e in printed["results"]]
+        return {**printed, "operations": count_operations(
+            [e for _, e in printed["temps"] + printed["results"]])}
 
     def output_block(self) -> CodeBlock:
         slots = {i: c_identifier(name) for i, name in enumerate(self.output_names)}
@@ -208,8 +181,8 @@ class _Generator:
         outputs = self.block(self.output_block(), "y->{slot}")
         start = self.block(self.model.start, "x[{slot}]")
         clock = f"({self.stem}_real)s->tick * {upper}_DT"
-        slot = {p.name: i for i, p in enumerate(self.params)}
-        dependent = [(f"p[{slot[self.model.parameters[i].name]}]", self.printer.doprint(e))
+        dependent = [(self.printer.doprint(symbol(self.model.parameters[i].name)),
+                      self.printer.doprint(e))
                      for i, e in self.model.dependent if not self.model.parameters[i].is_input]
         input_defaults = [(c_identifier(p.name), self.printer.doprint(p.value))
                           for p in self.inputs]
@@ -218,12 +191,12 @@ class _Generator:
             real="float" if opts.real == "float" else "double",
             fabs="fabsf" if opts.real == "float" else "fabs",
             sqrt="sqrtf" if opts.real == "float" else "sqrt",
-            dt=self.printer._number(float(opts.dt)), dt_value=float(opts.dt),
+            dt=self.printer.number(float(opts.dt)), dt_value=float(opts.dt),
             params=self.params, inputs=self.inputs, output_names=self.output_names,
             c_identifier=c_identifier, c_string=lambda text: '"' + text + '"',
             defaults=[self._default(p.value) for p in self.params],
             input_defaults=input_defaults,
-            inputs_use_p=any("p[" in value for _, value in input_defaults),
+            inputs_use_p=self.printer.uses([p.value for p in self.inputs])["uses_p"],
             dependent=dependent, rhs=rhs, jac=jac, outputs=outputs, start=start,
             implicit=self.implicit, step=self._step(), clock=clock,
             output_format="%.9g" if opts.real == "float" else "%.17g",
@@ -252,8 +225,9 @@ class _Generator:
     def _program_context(self) -> dict | None:
         if self.model.program is None:
             return None
-        return embedded_program.program_context(
-            self.printer, self.model.program, "float" if self.options.real == "float" else "double")
+        printed = self.printer.program(self.model.program)
+        expressions = [e for step in printed["steps"] for _, e in step["temps"] + step["results"]]
+        return {**printed, "operations": count_operations(expressions)}
 
     def _fd_context(self) -> dict:
         """The difference Jacobian's column groups as flat C arrays, and its increments."""
@@ -264,7 +238,7 @@ class _Generator:
             groups=len(groups), columns=columns, entries=entries,
             column_start=_offsets([len(c) for c, _ in groups]),
             entry_start=_offsets([len(e) for _, e in groups]),
-            scale=[self.printer._number(float(s.nominal)) for s in self.model.states],
+            scale=[self.printer.number(float(s.nominal)) for s in self.model.states],
             epsilon=embedded_program.FD_EPSILON[self.options.real])
 
     def _discrete_context(self) -> dict | None:
@@ -281,7 +255,7 @@ class _Generator:
             update_block=self.block(self.model.discrete_update, "next[{slot}]"))
 
     def _default(self, value: sympy.Expr) -> str:
-        return self.printer._number(float(value)) if not value.free_symbols else "0"
+        return self.printer.number(float(value)) if not value.free_symbols else "0"
 
     def _step(self) -> dict:
         """The runtime's step function and the sizes its dy_costs.h macros take."""
@@ -290,6 +264,16 @@ class _Generator:
         costs = f"{n}, {self.options.newton_iterations}" if method == "implicit-euler" else work
         return {"function": "dy_step_" + method.replace("-", "_"), "work_sizes": work,
                 "cost_sizes": costs}
+
+
+def _access(layout: Layout) -> Access:
+    """Parameters in p with the discrete states after them (both in the caller's state
+    struct), inputs in the struct u by name."""
+    n_p = layout.count(PARAMETER)
+    return {STATE: ("x", lambda s: f"x[{s.index}]"), PARAMETER: ("p", lambda s: f"p[{s.index}]"),
+            INPUT: ("u", lambda s: f"u->{c_identifier(s.name)}"),
+            DISCRETE: ("p", lambda s: f"p[{n_p + s.index}]"),
+            WORK: ("v", lambda s: f"v[{s.index}]")}
 
 
 def _offsets(sizes: list[int]) -> list[int]:
@@ -313,6 +297,3 @@ def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:
             pending |= definitions[sym].free_symbols
     return CodeBlock([(s, e) for s, e in block.temporaries if s in needed], results)
 
-
-def _uses(text: str, name: str) -> bool:
-    return re.search(rf"(?<![\w>.]){name}\b", text) is not None

@@ -7,38 +7,13 @@ Jacobian, so the implicit methods get forward differences in the columns they re
 """
 from __future__ import annotations
 
-import re
-
 import sympy
 
-from dynco.compiler.ir.code import DerivedModel, Program, SolveStep
-from dynco.compiler.targets.embedded.opcount import count_operations
-from dynco.compiler.targets.simulation import solve_step
-from dynco.dsl.expr import symbol
+from dynco.compiler.ir.code import DerivedModel, SolveStep
+from dynco.compiler.ir.layout import STATE, WORK
 
 # sqrt of the precision's machine epsilon: the usual forward-difference increment
 FD_EPSILON = {"double": "1.4901161193847656e-08", "float": "3.4526698e-04f"}
-
-
-def program_context(printer, program: Program, real: str) -> dict:
-    """The printed steps of `program` (real: the C type), the arguments they read and
-    the operation count of their expressions (the solves' is the runtime's)."""
-    steps = [solve_step(printer, step) if isinstance(step, SolveStep)
-             else _assign_step(printer, step, real) for step in program.steps]
-    expressions = [expr for step in steps for _, expr in step["temps"] + step["results"]]
-    text = " ".join(expressions)
-    return {"n_values": program.n_values, "steps": steps,
-            "operations": count_operations(expressions),
-            "uses_t": re.search(r"(?<![\w>.])t\b", text) is not None, "uses_x": "x[" in text,
-            "uses_p": "p[" in text, "uses_u": "u->" in text}
-
-
-def _assign_step(printer, step, real: str) -> dict:
-    """Shared temporaries interleave with the values, in order of need."""
-    results = [(f"v[{target}]" if isinstance(target, int)
-                else f"const {real} {printer.doprint(target)}", printer.doprint(expr))
-               for target, expr in step.statements]
-    return {"n": 0, "temps": [], "results": results}
 
 
 Group = tuple[list[int], list[tuple[int, int]]]
@@ -65,20 +40,19 @@ def fd_groups(model: DerivedModel, implicit: list[int]) -> list[Group]:
 def rhs_dependencies(model: DerivedModel) -> list[set[int]]:
     """For each derivative, the states it depends on through the program; a solve's
     unknowns depend on everything in its system."""
-    program = model.program
-    state_index = {symbol(s.name): i for i, s in enumerate(model.states)}
+    program, slots = model.program, model.layout.slots
     by_slot: dict[int, set[int]] = {}
     temporaries: dict[sympy.Symbol, set[int]] = {}
 
     def depends(expr: sympy.Expr) -> set[int]:
         found: set[int] = set()
         for sym in expr.free_symbols:
-            if sym in state_index:
-                found.add(state_index[sym])
-            elif sym in temporaries:
+            if sym in temporaries:
                 found |= temporaries[sym]
-            elif sym in program.slots:
-                found |= by_slot.get(program.slots[sym], set())
+            elif sym in slots and slots[sym].kind == STATE:
+                found.add(slots[sym].index)
+            elif sym in slots and slots[sym].kind == WORK:
+                found |= by_slot.get(slots[sym].index, set())
         return found
 
     for step in program.steps:

@@ -1,0 +1,108 @@
+"""The one C printer of every target: sympy -> C in a precision, with each model symbol
+written as the target stores it (the shared Layout's slot, the target's access)."""
+from __future__ import annotations
+
+from typing import Callable
+
+import sympy
+from sympy.codegen.ast import float32, real
+from sympy.printing.c import C99CodePrinter
+
+from dynco.compiler.ir.code import CodeBlock, Program, SolveStep
+from dynco.compiler.ir.layout import Layout, Slot
+from dynco.dsl.expr import TIME
+
+Access = dict[str, tuple[str, Callable[[Slot], str]]]
+"""Per layout kind: the C argument that holds it, and how one of its slots is written."""
+
+
+class CPrinter(C99CodePrinter):
+    """C99 in `real` (float: 1.5f, sinf) with exact constants and the target's storage."""
+
+    def __init__(self, layout: Layout, access: Access, real_type: str = "double"):
+        super().__init__()
+        self._slots = layout.slots
+        self._access = access
+        self.real = real_type
+        if real_type == "float":
+            self.type_aliases = {**self.type_aliases, real: float32}
+
+    def _print_Symbol(self, expr):
+        if expr == TIME:
+            return "t"
+        if expr in self._slots:
+            slot = self._slots[expr]
+            return self._access[slot.kind][1](slot)
+        if not expr.name.startswith("dy_"):  # only dynco's own temporaries are printed as named
+            raise ValueError(f"no storage for {expr.name!r} in the generated C")
+        return expr.name
+
+    def number(self, value: float) -> str:
+        return repr(value) + ("f" if self.real == "float" else "")
+
+    def _print_Integer(self, expr):
+        value = int(expr)
+        # beyond a C int the literal would overflow or change type; the real is what we mean
+        return str(value) if abs(value) <= 2**31 - 1 else self.number(float(value))
+
+    def _print_Float(self, expr):
+        return self.number(float(expr))
+
+    def _print_Pi(self, expr):
+        return self.number(float(sympy.pi))
+
+    def _print_Exp1(self, expr):
+        return self.number(float(sympy.E))
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:  # gcc keeps pow() for these otherwise
+            product = "*".join([self.parenthesize(base, 100)] * abs(int(exp)))
+            # parenthesised: Mul prints a denominator z^2 as `/z^2`, which must not become `/z*z`
+            return f"({product})" if exp > 0 else f"{self.number(1.0)}/({product})"
+        if exp == -1:
+            return f"{self.number(1.0)}/{self.parenthesize(base, 100)}"
+        return super()._print_Pow(expr)
+
+    def uses(self, exprs: list[sympy.Expr]) -> dict[str, bool]:
+        """uses_<argument>: whether code printed from `exprs` reads t or that argument."""
+        read = {"t" if sym == TIME else self._access[self._slots[sym].kind][0]
+                for expr in exprs for sym in expr.free_symbols
+                if sym == TIME or sym in self._slots}
+        arguments = ["t", *dict.fromkeys(argument for argument, _ in self._access.values())]
+        return {f"uses_{argument}": argument in read for argument in arguments}
+
+    def block(self, block: CodeBlock) -> dict:
+        """Temporaries and (slot, value) results printed, and the arguments they read."""
+        return {"temps": [(self.doprint(s), self.doprint(e)) for s, e in block.temporaries],
+                "results": [(slot, self.doprint(e)) for slot, e in block.results],
+                **self.uses([e for _, e in block.temporaries + block.results])}
+
+    def program(self, program: Program) -> dict:
+        """The steps of a straight-line program, printed; solve steps say how to solve."""
+        steps = [self._solve(step) if isinstance(step, SolveStep) else self._assign(step)
+                 for step in program.steps]
+        used = self.uses([e for step in program.steps for e in _expressions(step)])
+        return {"n_values": program.n_values, "steps": steps, **used}
+
+    def _assign(self, step) -> dict:
+        """Shared temporaries interleave with the values, in order of need."""
+        results = [(f"v[{target}]" if isinstance(target, int)
+                    else f"const {self.real} {self.doprint(target)}", self.doprint(expr))
+                   for target, expr in step.statements]
+        return {"n": 0, "temps": [], "results": results}
+
+    def _solve(self, step: SolveStep) -> dict:
+        """The entries of A and b printed into dy_A and dy_b, and the dy_dense.h solver."""
+        n = step.system.size
+        printed = self.block(step.entries)
+        printed["results"] = [(f"dy_A[{slot}]" if slot < n * n else f"dy_b[{slot - n * n}]",
+                               expr) for slot, expr in printed["results"]]
+        return {**printed, "n": n, "solution": step.solution,
+                "solver": "dy_dense_cholesky_solve" if step.cholesky else "dy_dense_lu_solve"}
+
+
+def _expressions(step) -> list[sympy.Expr]:
+    if isinstance(step, SolveStep):
+        return [e for _, e in step.entries.temporaries + step.entries.results]
+    return [e for _, e in step.statements]

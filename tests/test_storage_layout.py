@@ -1,0 +1,41 @@
+"""One storage layout for every target: a parameter has the same slot in the simulation
+header `<m>_model.h` and the embedded header `<m>.h`."""
+import re
+from pathlib import Path
+
+import pytest
+
+from dynco.compiler.ir.layout import KINDS
+from dynco.compiler.pipeline import run
+from dynco.compiler.targets.embedded.codegen import EmbeddedOptions, generate_embedded
+from dynco.compiler.targets.simulation import generate
+
+ROOT = Path(__file__).resolve().parent.parent
+MODELS = ["models/hydraulic/actuator.yaml", "examples/hydraulic/cascade_polynomial.yaml",
+          "examples/maglev/gap_controller_3khz.yaml", "models/maglev/discrete_compensator.yaml",
+          "examples/maglev/beam_n3_3khz.yaml", "examples/vehicle/lane_change.yaml"]
+
+
+def _slots(header: str, kind: str) -> dict[str, int]:
+    return {name: int(slot)
+            for name, slot in re.findall(rf"\b[A-Z0-9_]+?_{kind}_(\w+) = (\d+)", header)}
+
+
+@pytest.mark.parametrize("path", MODELS)
+def test_parameters_have_the_same_slot_in_both_headers(path):
+    derived = run(ROOT / path).derived
+    simulation = generate(derived).files[f"{generate(derived).stem}_model.h"]
+    embedded = generate_embedded(derived, [], EmbeddedOptions(dt=1 / 3000))
+    parameters = _slots(embedded.files[f"{embedded.stem}.h"], "P")
+    parameters.pop("NONE", None)
+    assert _slots(simulation, "P") == parameters
+    assert len(parameters) == len(derived.layout.names["p"])
+    assert _slots(simulation, "X") == _slots(embedded.files[f"{embedded.stem}.h"], "X")
+
+
+@pytest.mark.parametrize("path", MODELS)
+def test_value_references_are_unique_and_ordered_by_kind(path):
+    layout = run(ROOT / path).derived.layout
+    ordered = [name for kind in KINDS for name in layout.names[kind]]
+    assert [layout.value_references[name] for name in ordered] == \
+        list(range(1, len(ordered) + 1))
