@@ -17,6 +17,7 @@ import numpy as np
 from yaml.nodes import Node, SequenceNode
 
 from dynco.dsl.ir.blocks import LinearBlock, StateSpace, TransferFunction
+from dynco.dsl.limits import MAX_BLOCK_ORDER
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.yaml.nodes import NodeReader
 
@@ -136,6 +137,7 @@ def _state_space(reader: NodeReader, parts: dict[str, Node], what: str, loc: Sou
 def _numbers(reader: NodeReader, node: Node, what: str) -> list[float]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of numbers", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER + 1)
     return [reader.number(item, f"a coefficient of {what}") for item in node.value]
 
 
@@ -143,6 +145,7 @@ def _roots(reader: NodeReader, node: Node, what: str) -> list[complex]:
     """Real roots are numbers; `[re, im]` is the conjugate pair re +- im j."""
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER)
     roots: list[complex] = []
     for item in node.value:
         if not isinstance(item, SequenceNode):
@@ -159,6 +162,7 @@ def _roots(reader: NodeReader, node: Node, what: str) -> list[complex]:
 def _matrix(reader: NodeReader, node: Node, what: str) -> list[list[float]]:
     if not isinstance(node, SequenceNode):
         raise DyncoError(f"{what} must be a list of rows", reader.loc(node))
+    _check_order(reader, node, what, MAX_BLOCK_ORDER)
     return [_numbers(reader, row, f"a row of {what}") for row in node.value]
 
 
@@ -172,6 +176,14 @@ def _vector(reader: NodeReader, node: Node, what: str, n: int) -> list[float]:
         raise DyncoError(f"{what} has {len(values)} entries, expected {n}", reader.loc(node),
                          "SISO blocks: B is n x 1, C is 1 x n, D a number (n = size of A)")
     return values
+
+
+def _check_order(reader: NodeReader, node: SequenceNode, what: str, most: int) -> None:
+    """Before any coefficient is read: realising and discretising a block is cubic in its order."""
+    if len(node.value) > most:
+        raise DyncoError(f"{what} has {len(node.value)} entries, more than a linear block "
+                         f"needs: a block may have at most {MAX_BLOCK_ORDER} states",
+                         reader.loc(node), "split it into blocks in series")
 
 
 def _strip_leading_zeros(coefficients: list[float]) -> list[float]:
