@@ -7,6 +7,7 @@ from typing import Callable
 import numpy as np
 import sympy
 
+from dynco.compiler.analysis.jacobian import state_matrix
 from dynco.compiler.analysis.system import ClosedLoop, exact
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.source import DyncoError
@@ -136,7 +137,7 @@ def _compiled(loop: ClosedLoop) -> _Compiled:
 
     def vector(exprs: list[sympy.Expr]) -> Callable:
         return sympy.lambdify([states, others], [e.xreplace(rename) for e in exprs], "numpy")
-    jacobian = rhs.jacobian(loop.states).xreplace(rename).tolist()
+    jacobian = state_matrix(loop).xreplace(rename).tolist()
     entry = _Compiled(loop.rhs, names, vector(list(rhs)),
                       sympy.lambdify([states, others], jacobian, "numpy"), divisor_of,
                       vector([d for _, d in divisor_of]))

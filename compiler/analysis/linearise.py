@@ -1,4 +1,5 @@
-"""Linearisation at an equilibrium: A, B, C, D (symbolic where exact), poles, zeros, gains."""
+"""Linearisation at an equilibrium: A, B, C, D (from compiler.analysis.jacobian, symbolic where
+exact), poles, zeros, gains."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -8,6 +9,7 @@ import scipy.linalg
 import sympy
 
 from dynco.compiler.analysis.equilibrium import Equilibrium
+from dynco.compiler.analysis.jacobian import jacobians
 from dynco.compiler.analysis.system import ClosedLoop
 from dynco.dsl.expr import TIME
 
@@ -56,18 +58,6 @@ class Linearisation:
     @property
     def stable(self) -> bool:
         return bool(np.all(self.poles.real < 0))
-
-
-def jacobians(loop: ClosedLoop) -> dict[str, sympy.Matrix]:
-    """A, B, C, D as functions of states, inputs, time and free parameters."""
-    f = sympy.Matrix(loop.rhs)
-    h = sympy.Matrix([expr for _, expr in loop.outputs])
-    x, u = loop.states, loop.inputs
-    return {"A": f.jacobian(x), "B": _jacobian(f, u), "C": _jacobian(h, x), "D": _jacobian(h, u)}
-
-
-def _jacobian(f: sympy.Matrix, wrt: list[sympy.Symbol]) -> sympy.Matrix:
-    return f.jacobian(wrt) if wrt and f.rows else sympy.zeros(f.rows, len(wrt))
 
 
 def linearise(loop: ClosedLoop, equilibrium: Equilibrium) -> Linearisation:

@@ -17,7 +17,7 @@ import numpy as np
 import sympy
 
 from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
-from dynco.compiler.analysis.linearise import jacobians
+from dynco.compiler.analysis.jacobian import jacobians
 from dynco.compiler.analysis.system import ClosedLoop, exact, model_file, resolve_parameter
 from dynco.dsl.expr import TIME, symbol
 from dynco.dsl.source import DyncoError

@@ -1,4 +1,4 @@
-"""Step stability of a fixed-step method at the start point, from the analytic Jacobian.
+"""Step stability of a fixed-step method at the start point, from the model's Jacobian.
 
 The model is linearised at t = 0 with the start values and the inputs held at their
 declared values: x' = A x. A step of the method multiplies x by the amplification
@@ -14,9 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from dynco.compiler.ir.code import CodeBlock, DerivedModel
+from dynco.compiler.analysis.evaluate import evaluate
+from dynco.compiler.analysis.jacobian import model_jacobian
+from dynco.compiler.ir.code import DerivedModel
 from dynco.compiler.ir.flat import FlatState
-from dynco.compiler.targets.embedded.numeric_program import numeric_jacobian
 from dynco.dsl.expr import TIME, symbol
 
 # Relative size below which a real part counts as zero: such modes neither decay nor grow.
@@ -72,21 +73,8 @@ def start_point(model: DerivedModel) -> dict[sympy.Symbol, float]:
     return values
 
 
-def evaluate(block: CodeBlock, values: dict) -> dict[int, float]:
-    local = dict(values)
-    for sym, expr in block.temporaries:
-        local[sym] = expr.xreplace(local)
-    return {slot: float(expr.xreplace(local)) for slot, expr in block.results}
-
-
 def jacobian_at_start(model: DerivedModel) -> np.ndarray:
-    if model.program is not None:  # no analytic Jacobian: difference the program
-        return numeric_jacobian(model, start_point(model))
-    n = len(model.states)
-    matrix = np.zeros((n, n))
-    for slot, value in evaluate(model.jacobian, start_point(model)).items():
-        matrix[slot % n, slot // n] = value
-    return matrix
+    return model_jacobian(model, start_point(model))
 
 
 def amplification_factor(method: str, z: np.ndarray) -> np.ndarray:
