@@ -22,6 +22,7 @@ from typing import Callable, NoReturn
 import sympy
 from sympy.logic.boolalg import Boolean
 
+from dynco.dsl.limits import MAX_NUMBER_CHARS
 from dynco.dsl.source import DyncoError, SourceLoc
 
 MAX_LENGTH = 20_000
@@ -124,15 +125,16 @@ def derivatives_in(expr: sympy.Basic) -> set[str]:
     return {call.args[0].name for call in expr.atoms(der)}
 
 
-def parse_expression(text: str, loc: SourceLoc) -> sympy.Basic:
-    """Parse a number-valued expression (sympy.Expr) or a condition (a sympy Boolean)."""
+def parse_expression(text: str, loc: SourceLoc, numeric: bool = False) -> sympy.Basic:
+    """Parse a number-valued expression (sympy.Expr) or, unless `numeric`, a condition (a
+    sympy Boolean)."""
     source = _Source.of(text, loc)
     tokens = _lex(source)
     for tok in tokens:
         if tok.string == "=":
             _fail(source.at(tok.start[1]), "'=' is not allowed in an expression",
                   "'==' compares two values; equations are written lhs = rhs under equations:")
-    return _parse_tokens(source, tokens, numeric=False)
+    return _parse_tokens(source, tokens, numeric)
 
 
 def parse_equation(text: str, loc: SourceLoc) -> tuple[sympy.Expr, sympy.Expr]:
@@ -287,6 +289,9 @@ def _check_name_token(where: SourceLoc, text: str) -> None:
 
 
 def _check_number_token(where: SourceLoc, text: str) -> None:
+    if len(text) > MAX_NUMBER_CHARS:
+        _fail(where, f"this number has {len(text)} characters; a number may have at most "
+              f"{MAX_NUMBER_CHARS}", "a double holds about 17 significant digits")
     if _DECIMAL.fullmatch(text):
         return
     if text[-1] in "jJ":

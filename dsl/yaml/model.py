@@ -4,7 +4,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import sympy
-import yaml
 from yaml.nodes import MappingNode, Node, SequenceNode
 
 from dynco.dsl.expr import parse_equation, parse_expression, symbol
@@ -15,6 +14,7 @@ from dynco.dsl.yaml.analysis import read_lyapunov_section, read_operating_points
 from dynco.dsl.yaml.blocks import read_blocks
 from dynco.dsl.yaml.embedded import read_embedded_section
 from dynco.dsl.yaml.nodes import NodeReader, node_loc
+from dynco.dsl.yaml_guard import compose_file
 from dynco.features.multibody.reader import read_multibody_section
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
@@ -55,19 +55,7 @@ class _Reader:
 
 
 def _compose(path: Path) -> MappingNode:
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DyncoError(f"cannot read model file: {exc}", SourceLoc(str(path))) from None
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        loc = SourceLoc(str(path), mark.line + 1, mark.column + 1) if mark else SourceLoc(str(path))
-        raise DyncoError(f"YAML syntax error: {exc.problem or exc.context}", loc,
-                         "check indentation, colons and quoting around this place") from None
-    except yaml.YAMLError as exc:
-        raise DyncoError(f"YAML error: {exc}", SourceLoc(str(path))) from None
+    root = compose_file(path)
     if not isinstance(root, MappingNode):
         raise DyncoError("a model file must be a mapping with a `model:` key",
                          node_loc(str(path), root) if root else SourceLoc(str(path), 1, 1))
