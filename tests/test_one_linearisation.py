@@ -13,9 +13,11 @@ from dynco.compiler import pipeline
 from dynco.compiler.analysis import AnalysisRequest, analyse
 from dynco.compiler.analysis.jacobian import jacobians, model_jacobian, numeric_jacobian
 from dynco.compiler.analysis.system import closed_loop
+from dynco.compiler.ir.code import SolveStep
 from dynco.compiler.targets.embedded.stability import jacobian_at_start, start_point
 from dynco.dsl.expr import TIME, symbol
 from tests.conftest import EXAMPLES, MODELS
+from tests.test_mechanics_kane import planar_chain_dynco
 
 PENDULUM = EXAMPLES / "analysis" / "damped_pendulum.yaml"
 QUARTER_CAR = MODELS / "vehicle" / "quarter_car.yaml"
@@ -94,3 +96,17 @@ def test_model_jacobian_of_an_explicit_model_reads_its_analytic_jacobian():
     point = start_point(derived)
     point[symbol("theta")] = sympy.Float(1.2)
     np.testing.assert_allclose(model_jacobian(derived, point), pendulum_a(1.2), rtol=1e-14)
+
+
+def test_numeric_and_symbolic_paths_agree_on_a_coupled_mass_matrix():
+    """A double pendulum's M(q) is full (Cholesky, lower triangle given): the program's solve
+    must read it column-major, as the C does."""
+    model = planar_chain_dynco([0.8, 0.6], [1.0, 0.8], [0.05, 0.03], starts=[0.4, 0.8])
+    derived = pipeline.run(model).derived
+    assert any(isinstance(step, SolveStep) and step.cholesky for step in derived.program.steps)
+    point = start_point(derived)
+    loop = closed_loop(pipeline.run(model, through="structure"))
+    at = {**{s: sympy.Float(v) for s, v in loop.values.items()},
+          **{s: point[s] for s in loop.states}, TIME: sympy.Float(0)}
+    symbolic = np.array(jacobians(loop)["A"].xreplace(at).evalf(), dtype=float)
+    np.testing.assert_allclose(numeric_jacobian(derived, point), symbolic, rtol=1e-6, atol=1e-6)

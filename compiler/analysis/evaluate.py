@@ -7,6 +7,8 @@ from typing import Callable
 import numpy as np
 import sympy
 
+from sympy.printing.pycode import PythonCodePrinter
+
 from dynco.compiler.ir.code import AssignStep, CodeBlock, DerivedModel, SolveStep
 from dynco.dsl.expr import TIME, symbol
 
@@ -22,29 +24,36 @@ def evaluate(block: CodeBlock, values: dict) -> dict[int, float]:
     return {slot: float(expr.xreplace(local)) for slot, expr in block.results}
 
 
-class _Arguments:
-    """Plain argument names for t, x, p and the program's values: dotted model names are
-    not Python identifiers."""
+class _SlotPrinter(PythonCodePrinter):
+    """Model symbols as their slots (x[i], p[i], v[i]): dotted names are not identifiers.
+    Naming, not renaming, the symbols keeps sympy's term order: sums add up in the order
+    the C printers add them."""
 
+    def __init__(self, names: dict[sympy.Symbol, str]):
+        super().__init__({"fully_qualified_modules": False, "inline": True,
+                          "allow_unknown_functions": True, "user_functions": {}})
+        self._names = names
+
+    def _print_Symbol(self, expr: sympy.Symbol) -> str:
+        return self._names.get(expr) or super()._print_Symbol(expr)
+
+
+class _Arguments:
     def __init__(self, model: DerivedModel):
-        self.t = sympy.Symbol("t")
-        self.x = sympy.symbols(f"x0:{len(model.states)}")
-        self.p = sympy.symbols(f"p0:{len(model.parameters)}")
-        self.v = sympy.symbols(f"v0:{model.program.n_values}")
-        self.rename = {TIME: self.t}
-        self.rename.update({symbol(s.name): x for s, x in zip(model.states, self.x)})
-        self.rename.update({symbol(p.name): q for p, q in zip(model.parameters, self.p)})
-        self.rename.update({sym: self.v[slot] for sym, slot in model.program.slots.items()})
+        names = {TIME: "t"}
+        names.update({symbol(s.name): f"x[{i}]" for i, s in enumerate(model.states)})
+        names.update({symbol(p.name): f"p[{i}]" for i, p in enumerate(model.parameters)})
+        names.update({sym: f"v[{slot}]" for sym, slot in model.program.slots.items()})
+        self.printer = _SlotPrinter(names)
+        self.slot_symbol = {slot: sym for sym, slot in model.program.slots.items()}
 
     def function(self, statements: list[tuple[sympy.Symbol, sympy.Expr]],
                  results: list[sympy.Expr]) -> Callable:
-        """f(t, x, p, v) -> results, after the statements in order. The math module, not
-        numpy: scalar C library calls, the numbers the generated C computes."""
-        cses = [(target.xreplace(self.rename), expr.xreplace(self.rename))
-                for target, expr in statements]
-        outputs = [expr.xreplace(self.rename) for expr in results]
-        return sympy.lambdify([self.t, self.x, self.p, self.v], outputs, "math",
-                              cse=lambda exprs: (cses, exprs))
+        """f(t, x, p, v) -> results, after the statements in order (a value slot's
+        statement writes v in place). The math module, not numpy: scalar C library calls,
+        the numbers the generated C computes."""
+        return sympy.lambdify(sympy.symbols("t x p v"), results, "math", printer=self.printer,
+                              cse=lambda exprs: (statements, exprs))
 
 
 def program_rhs(model: DerivedModel) -> Rhs:
@@ -68,15 +77,9 @@ def program_rhs(model: DerivedModel) -> Rhs:
 def _step(arguments: _Arguments, step: AssignStep | SolveStep) -> _Step:
     if isinstance(step, SolveStep):
         return _solve(arguments, step)
-    slots = [target for target, _ in step.statements if isinstance(target, int)]
-    values = arguments.function(
-        [(arguments.v[t] if isinstance(t, int) else t, e) for t, e in step.statements],
-        [arguments.v[slot] for slot in slots])
-
-    def assign(t: float, x: np.ndarray, p: np.ndarray, v: list) -> None:
-        for slot, value in zip(slots, values(t, x, p, v)):
-            v[slot] = value
-    return assign
+    return arguments.function(
+        [(arguments.slot_symbol[t] if isinstance(t, int) else t, e) for t, e in step.statements],
+        [])
 
 
 def _solve(arguments: _Arguments, step: SolveStep) -> _Step:
