@@ -14,12 +14,12 @@ from tests.conftest import REPO
 from tests.integration.test_embedded import COUNTED
 
 CXX = shutil.which("c++") or shutil.which("g++")
-pytestmark = pytest.mark.skipif(CXX is None, reason="needs C++ for the counting number type")
 
 
 @pytest.fixture(scope="module")
 def counted(tmp_path_factory) -> dict[str, list[tuple[str, int, int]]]:
     """case -> (kind, operations counted, operations dy_costs.h declares)"""
+    assert CXX is not None, "these checks need a C++ compiler (g++): `make setup` installs it"
     exe = tmp_path_factory.mktemp("count") / "count_costs"
     subprocess.run([CXX, "-std=c++11", "-O1", "-Wall", "-Wextra", "-Werror",
                     f"-I{runtime_dir()}", str(REPO / "tests" / "c" / "count_costs.cpp"),
