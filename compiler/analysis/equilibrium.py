@@ -56,7 +56,7 @@ def find_equilibrium(loop: ClosedLoop, point_name: str | None = None,
         frozen = time
     numeric_guess = [float(_at(values, g)) for g in guess]
     held = {s: v for s, v in values.items() if s in loop.inputs}
-    if _is_identically_equilibrium(loop, guess, held, frozen, values):
+    if _is_identically_equilibrium(loop, guess, numeric_guess, held, frozen, values):
         return Equilibrium(point_name, frozen, numeric_guess, values, sympy.Matrix(guess), 0, 0.0)
     states, iterations, residual = _newton(loop, values, frozen, numeric_guess, point_name)
     found = Equilibrium(point_name, frozen, states, values, None, iterations, residual)
@@ -78,12 +78,11 @@ def _at(values: dict[sympy.Symbol, float], expr: sympy.Expr) -> sympy.Expr:
 
 
 def _is_identically_equilibrium(loop: ClosedLoop, guess: list[sympy.Expr],
-                                held: dict[sympy.Symbol, float], time: float,
-                                values: dict[sympy.Symbol, float]) -> bool:
+                                numeric_guess: list[float], held: dict[sympy.Symbol, float],
+                                time: float, values: dict[sympy.Symbol, float]) -> bool:
     """Whether f vanishes at the guess for all parameter values (inputs and time as held)."""
-    held_values = _compiled(loop)
-    numeric = held_values.f([float(_at(values, g)) for g in guess],
-                            [values[s] for s in held_values.values] + [time])
+    compiled = _compiled(loop)
+    numeric = compiled.f(numeric_guess, compiled.arguments(values, time))
     if any(v != 0 for v in np.atleast_1d(np.asarray(numeric, dtype=float))):
         return False  # cheap, and the usual answer: the exact test below is slow
     point = dict(zip(loop.states, guess))
@@ -98,7 +97,7 @@ def _is_identically_equilibrium(loop: ClosedLoop, guess: list[sympy.Expr],
 def _newton(loop: ClosedLoop, values: dict[sympy.Symbol, float], time: float,
             guess: list[float], point_name: str | None) -> tuple[list[float], int, float]:
     held = _compiled(loop)
-    point = [values[s] for s in held.values] + [time]
+    point = held.arguments(values, time)
     nominal = np.array([s.nominal for s in loop.ode.states], dtype=float)
     x = np.array(guess, dtype=float)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -116,6 +115,10 @@ class _Compiled:
     divisor_of: list[tuple[int, sympy.Expr]]
     """(row of f, divisor) for every division in f."""
     divisors: Callable
+
+    def arguments(self, values: dict[sympy.Symbol, float], time: float) -> list[float]:
+        """The second argument of f, jac and divisors: the held values, then time."""
+        return [values[s] for s in self.values] + [time]
 
 
 _COMPILED: dict[int, _Compiled] = {}
@@ -222,7 +225,7 @@ def _refuse_singular_point(loop: ClosedLoop, found: Equilibrium, guess: list[flo
     """Newton may converge onto a singularity (a magnet's gap and current both at zero):
     there the linearisation is meaningless, so say so instead of printing it."""
     held = _compiled(loop)
-    values = [found.values[s] for s in held.values] + [found.time]
+    values = held.arguments(found.values, found.time)
     here = np.atleast_1d(np.asarray(held.divisors(found.states, values), dtype=float))
     there = np.atleast_1d(np.asarray(held.divisors(guess, values), dtype=float))
     for (k, divisor), at_point, at_start in zip(held.divisor_of, here, there):

@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import sympy
 
+from dynco.dsl.expr import names_in
 from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.dsl.ir.blocks import LinearBlock
 from dynco.dsl.ir.embedded import EmbeddedSection
@@ -149,6 +150,11 @@ class ModelIR:
     """Sampled blocks (docs/model-format.md, `discrete`)."""
     blocks: dict[str, LinearBlock] = field(default_factory=dict)
     """Linear transfer-function and state-space blocks (dsl/ir/blocks.py)."""
+
+    def outputs_used(self) -> dict[str, set[str]]:
+        """For each output, the other outputs its expression uses."""
+        return {name: names_in(out.expr) & self.outputs.keys()
+                for name, out in self.outputs.items()}
 
     def discrete_states(self) -> dict[str, State]:
         """Every discrete state of every clock of this model, by local name."""

@@ -189,10 +189,7 @@ class _Validator:
 
 
 def _refuse_circular_outputs(model: ir.ModelIR) -> None:
-    graph = nx.DiGraph()
-    for name, out in model.outputs.items():
-        graph.add_node(name)
-        graph.add_edges_from((name, used) for used in names_in(out.expr) if used in model.outputs)
+    graph = nx.DiGraph(model.outputs_used())
     order = list(model.outputs)
     for found in sorted(nx.simple_cycles(graph)):
         start = min(range(len(found)), key=lambda i: order.index(found[i]))

@@ -28,15 +28,11 @@ def flatten(model: ir.ModelIR) -> FlatModel:
 def _outputs_in_model_names(model: ir.ModelIR) -> dict[str, sympy.Expr]:
     """Top-level output expressions with the other outputs they use substituted: outputs
     are CSV columns, not unknowns (validation refused circles)."""
-    graph = nx.DiGraph()
-    for name, out in model.outputs.items():
-        graph.add_node(name)
-        graph.add_edges_from((used, name) for used in names_in(out.expr) if used in model.outputs)
+    used = model.outputs_used()
     exprs: dict[str, sympy.Expr] = {}
-    for name in nx.topological_sort(graph):
-        expr = model.outputs[name].expr
-        exprs[name] = expr.xreplace({symbol(u): exprs[u] for u in names_in(expr)
-                                     if u in model.outputs})
+    for name in reversed(list(nx.topological_sort(nx.DiGraph(used)))):
+        exprs[name] = model.outputs[name].expr.xreplace(
+            {symbol(u): exprs[u] for u in used[name]})
     return {name: exprs[name] for name in model.outputs}
 
 
