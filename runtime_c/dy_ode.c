@@ -71,6 +71,8 @@ typedef struct {
     double *work; /* [4 n_states] for spectral_radius */
     long last_count;  /* auto: the integrator's step counter at the last look */
     long since_check; /* steps since the last stiffness check */
+    long earlier_steps; /* before the last restart, which zeroes the counters */
+    long restarts;
 } ode_run;
 
 /* ---- failure report -------------------------------------------------- */
@@ -348,7 +350,12 @@ static int advance(ode_run *r, double *tcur, double t, double stop)
  * changed the model. Returns 0, or DY_EXIT_SIMULATION with a message. */
 static int restart(ode_run *r, double t, const char *what)
 {
+    long count = 0;
     r->last_count = 0; /* the integrator's counters start again */
+    if (r->s != NULL && r->s->ops->steps(r->s->mem, &count) == 0) {
+        r->earlier_steps += count;
+        ++r->restarts;
+    }
     if (r->s == NULL || r->s->ops->reset(r->s->mem, t, r->s->c.x) == 0)
         return 0;
     fprintf(dy_messages(), "dynco: re-initialising %s at the %s t = %.9g failed%s%s\n",
@@ -510,11 +517,13 @@ static int event_round(event_run *ev, double t, double *x, const double *p, doub
     return again;
 }
 
-/* After a switch: a switch event that did not fire now but whose condition
- * would start to hold a moment later on the branches just chosen (an Euler
- * step of SLIDING_LOOKAHEAD): the new branch drives the state straight back
- * across the surface, a sliding mode that events cannot follow. Returns that
- * event, or -1. */
+/* After a switch: a switch event, root-found, that fired now but whose
+ * condition no longer holds a moment later on the branches just chosen (an
+ * Euler step of SLIDING_LOOKAHEAD): the new branch drives its indicator straight
+ * back, a sliding mode that events cannot follow. Switches that did not fire
+ * are not looked at: one whose indicator sits inside its hysteresis band and
+ * leaves it soon is the next event, not a sliding one. Returns that event, or
+ * -1. */
 static int sliding_switch(event_run *ev, double t, const double *x, const double *p,
                           const double *d)
 {
@@ -523,13 +532,13 @@ static int sliding_switch(event_run *ev, double t, const double *x, const double
     if (m->event_switch == NULL)
         return -1;
     for (k = 0; k < m->n_events; ++k)
-        switched |= m->event_switch[k] && ev->fired_now[k];
+        switched |= m->event_switch[k] && !m->event_timed[k] && ev->fired_now[k];
     if (!switched)
         return -1;
     look_ahead(ev, t, x, p, d);
     for (k = 0; k < m->n_events; ++k)
-        if (m->event_switch[k] && !m->event_timed[k] && !ev->fired_now[k] &&
-            !ev->holds[k] && condition_holds(m, k, ev->g_ahead[k]))
+        if (m->event_switch[k] && !m->event_timed[k] && ev->fired_now[k] &&
+            !condition_holds(m, k, ev->g_ahead[k]))
             return k;
     return -1;
 }
@@ -651,8 +660,14 @@ static int ode_run_open(ode_run *r, const dy_model *m, const dy_options *o, doub
 
 static void ode_run_close(ode_run *r)
 {
-    if (r->s != NULL && r->o->stats)
+    long count = 0;
+    if (r->s != NULL && r->o->stats) {
         r->s->ops->print_stats(r->s);
+        if (r->restarts > 0 && r->s->ops->steps(r->s->mem, &count) == 0)
+            fprintf(dy_messages(), "dynco: steps in all %ld (the counters above are since "
+                                   "the last of %ld restarts at samples and events)\n",
+                    r->earlier_steps + count, r->restarts);
+    }
     if (r->stepper.ops != NULL)
         r->stepper.ops->free(&r->stepper);
     free(r->work);

@@ -122,6 +122,9 @@ class OdeSystem:
     """What the front doors print, e.g. start values the constraints override."""
     aliases: dict[str, sympy.Expr] = field(default_factory=dict)
     """Recorded variables eliminated as aliases: each is plus or minus another symbol, or 0."""
+    locations: dict[sympy.Symbol, SourceLoc] = field(default_factory=dict)
+    """Where the equation (or definition) that determines each unknown is written, for
+    messages that name an equation (the switches' events)."""
 
     @property
     def assignments(self) -> list[tuple[sympy.Symbol, sympy.Expr]]:

@@ -75,7 +75,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         input_macros=[(_macro(name), slots[name]) for name in layout.names[INPUT]],
         n_params=layout.count(PARAMETER), n_inputs=layout.count(INPUT),
         program=None if model.program is None else printer.program(model.program),
-        context_reads=[("t", "double "), ("x", "double *"), ("p", "double *")], real="double",
+        context_reads=[("t", "double "), ("x", "double *"), ("p", "double *")]
+        + ([("d", "double *")] if hybrid else []), real="double",
         newton_tolerances="loops->rtol, loops->atol", newton_steps="DY_NEWTON_STEPS",
         records_time=True, quick_compile=_quick_compile(model),
         newton_rtol=repr(NEWTON_FRACTION * float(model.experiment.rtol)),
@@ -85,6 +86,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
         implicit=None if model.implicit is None else _implicit(model, layout),
         linear_solver=LINEAR_SOLVERS.index(model.experiment.linear_solver),
         hybrid=hybrid, d_argument=", const double *d" if hybrid else "",
+        d_pass=", d" if hybrid else "",
         n_discrete=layout.count(DISCRETE),
         discrete_macros=[_macro(name) for name in layout.names[DISCRETE]],
         discrete_start=(printer.block(model.discrete_start) if layout.count(DISCRETE)
@@ -134,6 +136,8 @@ def event_context(model: DerivedModel, printer: CPrinter) -> dict:
         timed=[int(e.time is not None) for e in events], stop=[int(e.stop) for e in events],
         switch=[int(e.switch) for e in events] if any(e.switch for e in events) else None,
         names=[_c_string(e.label) for e in events], actions=actions,
+        actions_use_v=any(printer.uses([e for _, e in b.temporaries + b.results])["uses_v"]
+                          for b in code.actions),
         indicators=printer.block(code.indicators), times=printer.block(code.times))
 
 

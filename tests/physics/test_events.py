@@ -82,3 +82,25 @@ def test_embedded_thermostat_switches_within_one_step_of_the_closed_form(tmp_pat
     held = res.time >= T_STOP
     assert held.any() and np.ptp(res.T[held]) == 0  # stopped at the first step past t_stop
     assert res.time[held][0] == pytest.approx(T_STOP)
+
+
+def test_thermostat_at_its_declared_tolerance_adds_no_error_at_its_events():
+    """At the example's rtol 1e-8 the 88 switchings drift from the closed form by about
+    3e-4 s each (7.6e-4 K at t_stop): one segment's own integration error, which a fresh
+    start of CVODE between the same thresholds makes alike. The events add none: the
+    temperature at every switching is its threshold, and every heating (cooling) segment
+    from the same threshold takes the same time, to the 1e-5 s by which CVODE's first
+    step (chosen from the distance to the next output time) varies."""
+    res = simulate(THERMOSTAT)
+    events = _event_rows(res)
+    switches = events[res.heat[events + 1] != res.heat[events]]
+    assert len(switches) == 88
+    np.testing.assert_allclose(res.T[switches], np.where(res.heat[switches] == 1, T_OFF, T_ON),
+                               rtol=0, atol=1e-9)
+    durations = np.diff(res.time[switches])
+    exact = np.diff(_switching_times(len(switches)))
+    # one segment's error: a few local tolerances rtol |T| over the rate |T'| >= 14 K/600 s
+    bound = 5 * 1e-8 * T_OFF / ((T_AMB + DT - T_OFF) / TAU)
+    np.testing.assert_allclose(durations, exact, rtol=0, atol=bound)
+    cooling, heating = durations[0::2], durations[1::2]
+    assert np.ptp(cooling) < 0.05 * bound and np.ptp(heating) < 0.05 * bound

@@ -18,24 +18,28 @@ from dynco.dsl.source import DyncoError
 def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     """Substitute the assignments, differentiate, and share common subexpressions;
     `switching`: moving switches at located events (derive/switching.py), for a target
-    that locates events (explicit blocks only: elsewhere they are evaluated directly)."""
+    that locates events (elsewhere they are evaluated directly)."""
     recorded = recorded_columns(ode)
-    switches = None
     if ode.implicit is not None:
         return residual_model(ode, recorded, column_units(ode, recorded))
+    switches = frozen_switches(ode) if switching else None
+    frozen = ode if switches is None else switches.system
+    indicators = None
     if ode.linear_systems or ode.torn_blocks:
-        rhs, jacobian, column_block, program = program_blocks(ode, recorded)
-        values = None
+        rhs, jacobian, column_block, program = program_blocks(frozen, recorded)
+        values: dict[sympy.Symbol, sympy.Expr] = {}  # the events read the program's values
         analytic = jacobian is not None
         jacobian = jacobian or CodeBlock([], [])
     else:
         program, analytic = None, True
-        switches = frozen_switches(ode) if switching else None
-        # the CasADi path evaluates switches directly: a model with moving ones keeps sympy's
-        by_casadi = (_casadi_blocks(ode, recorded)
-                     if switches is None and uses_casadi(ode) else None)
-        values = None if by_casadi else substituted_assignments(ode, switches)
-        rhs, jacobian, column_block = by_casadi or _inlined_blocks(ode, values, recorded)
+        by_casadi = (_casadi_blocks(frozen, recorded, switches)
+                     if uses_casadi(ode) else None)
+        if by_casadi:
+            rhs, jacobian, column_block, indicators = by_casadi
+            values = {}  # the switches' indicators come from CasADi too
+        else:
+            values = substituted_assignments(frozen)
+            rhs, jacobian, column_block = _inlined_blocks(ode, values, recorded)
     params = ode.parameters
     n_free = sum(1 for p in params if p.free)
     return DerivedModel(
@@ -52,7 +56,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
         program=program, analytic_jacobian=analytic, column_units=column_units(ode, recorded),
         jacobian_pattern=(pattern_of(len(ode.states), [slot for slot, _ in jacobian.results])
                           if analytic else None),
-        **_discrete_blocks(ode, program, values, switches))
+        **_discrete_blocks(ode, program, values, switches, indicators))
 
 
 CASADI_STATES = 50
@@ -63,17 +67,19 @@ CASADI_STATES = 50
 
 def uses_casadi(ode: OdeSystem) -> bool:
     """Whether `ode` derives through CasADi: large, an ODE by substitution (no numerical
-    solves), without discrete parts."""
+    solves), without discrete parts (switches at events it takes)."""
     return (len(ode.states) >= CASADI_STATES and ode.implicit is None
             and not ode.linear_systems and not ode.torn_blocks and ode.discrete is None
             and not ode.discrete_variables and not ode.events)
 
 
-def _casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]):
+def _casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
+                   switches: Switching | None):
     """casadi_ad.casadi_blocks, imported here: CasADi takes about half a second to load,
-    which small models need not pay."""
+    which small models need not pay. The switches' indicators (slot j: flag j's) are
+    built with the rest."""
     from dynco.compiler.phases.derive.casadi_ad import casadi_blocks
-    return casadi_blocks(ode, recorded)
+    return casadi_blocks(ode, recorded, switches.indicators if switches else [])
 
 
 def recorded_columns(ode: OdeSystem) -> list[tuple[str, sympy.Expr]]:
@@ -96,28 +102,29 @@ def column_units(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]) -> list
     return [units.get(name) for name, _ in recorded]
 
 
-def substituted_assignments(ode: OdeSystem, switches: Switching | None = None
-                            ) -> dict[sympy.Symbol, sympy.Expr]:
+def substituted_assignments(ode: OdeSystem) -> dict[sympy.Symbol, sympy.Expr]:
     """Every assigned symbol as an expression of t, x and p alone (and d: discrete
     variables, the switches' flags)."""
     values: dict[sympy.Symbol, sympy.Expr] = {}
-    for sym, expr in (ode.assignments if switches is None else switches.assignments):
+    for sym, expr in ode.assignments:
         values[sym] = expr.xreplace(values)
     return values
 
 
-def _discrete_blocks(ode: OdeSystem, program, values, switches: Switching | None) -> dict:
+def _discrete_blocks(ode: OdeSystem, program, values, switches: Switching | None,
+                     indicators: CodeBlock | None) -> dict:
     """Start and update code of the discrete states and the events' code (the switches'
-    after the model's), every assignment substituted."""
+    after the model's), every assignment substituted (with a program: read from its
+    values); `indicators`: the switches' already built, slot j flag j's (the CasADi
+    path, which takes no other events)."""
     if ode.discrete is None and not ode.discrete_variables and not ode.events \
             and switches is None:
         return {}
-    if program is not None:
-        loc = ode.discrete.loc if ode.discrete is not None else ode.events[0].loc
-        raise DyncoError(f"{ode.name} has discrete blocks or events and solves linear "
-                         "systems or nonlinear loops numerically, which the targets cannot "
-                         "combine yet", loc, "keep discrete blocks and events out of "
-                         "multibody models and models with nonlinear algebraic loops")
+    if program is not None and ode.discrete is not None:
+        raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems or "
+                         "nonlinear loops numerically, which the targets cannot combine yet",
+                         ode.discrete.loc, "keep discrete blocks out of multibody models and "
+                         "models with nonlinear algebraic loops")
     sampled = ode.discrete.states if ode.discrete is not None else []
     starts = [s.start for s in sampled] + [v.start for v in ode.discrete_variables]
     events = list(ode.events)
@@ -125,20 +132,32 @@ def _discrete_blocks(ode: OdeSystem, program, values, switches: Switching | None
         starts += [sympy.Integer(0)] * len(switches.flags)  # set by the driver at the start
         constant = {symbol(p.name) for p in ode.parameters} | {
             symbol(name) for name in discrete_names(ode) + switches.flags}
-        events += switch_events(switches, values, constant, ode.loc)
+        events += switch_events(switches, values, constant, ode.loc,
+                                float(ode.experiment.atol))
     blocks = dict(discrete_start=shared_subexpressions(list(enumerate(starts))))
     if ode.discrete is not None:
         blocks.update(discrete=ode.discrete, discrete_update=shared_subexpressions(
             [(j, e.xreplace(values)) for j, e in enumerate(ode.discrete.updates)]))
+    if indicators is not None:  # event k: its flag's indicator, shifted by its hysteresis
+        by_flag = dict(indicators.results)
+        flag_of = {flag: j for j, flag in enumerate(switches.flags)}
+        shifted = []
+        for k, event in enumerate(events):
+            j = flag_of[event.assignments[0][0]]
+            shifted.append((k, by_flag[j] + (event.indicator - switches.indicators[j])))
+        indicators = CodeBlock(indicators.temporaries, shifted, indicators.in_order)
     if events:
-        blocks["events"] = _event_code(events, values)
+        blocks["events"] = _event_code(events, values, indicators)
     return blocks
 
 
-def _event_code(events, values: dict[sympy.Symbol, sympy.Expr]) -> EventCode:
+def _event_code(events, values: dict[sympy.Symbol, sympy.Expr],
+                indicators: CodeBlock | None) -> EventCode:
+    if indicators is None:
+        indicators = shared_subexpressions(
+            [(k, e.indicator.xreplace(values)) for k, e in enumerate(events)])
     return EventCode(
-        events,
-        shared_subexpressions([(k, e.indicator.xreplace(values)) for k, e in enumerate(events)]),
+        events, indicators,
         shared_subexpressions([(k, e.time) for k, e in enumerate(events) if e.time is not None]),
         [shared_subexpressions([(j, value.xreplace(values))
                                 for j, (_, value) in enumerate(e.assignments)])

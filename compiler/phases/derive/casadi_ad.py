@@ -27,10 +27,12 @@ class Unsupported(Exception):
     """An expression this path cannot build in CasADi (the sympy path takes the model)."""
 
 
-def casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
-                  ) -> tuple[CodeBlock, CodeBlock, CodeBlock] | None:
-    """rhs, the Jacobian's nonzeros (slots row + n * col) and the recorded columns, or None
-    when an expression has no CasADi counterpart."""
+def casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
+                  extra: list[sympy.Expr] = ()
+                  ) -> tuple[CodeBlock, CodeBlock, CodeBlock, CodeBlock] | None:
+    """rhs, the Jacobian's nonzeros (slots row + n * col), the recorded columns and the
+    `extra` expressions (slot i: extra[i], e.g. event indicators), or None when an
+    expression has no CasADi counterpart."""
     to_sx = _ToSX()
     states = [to_sx.leaf(symbol(s.name)) for s in ode.states]
     try:
@@ -38,6 +40,7 @@ def casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
             to_sx.assigned[sym] = to_sx(expr)
         f = casadi.vertcat(*[to_sx(d) for d in ode.derivatives])
         columns = [to_sx(e) for _, e in recorded]
+        others = [to_sx(e) for e in extra]
     except Unsupported:
         return None
     jacobian = casadi.jacobian(f, casadi.vertcat(*states))
@@ -46,7 +49,8 @@ def casadi_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
     entries = [(row + n * col, value) for row, col, value
                in zip(rows, cols, jacobian.nonzeros()) if not value.is_zero()]
     return (to_sx.block(list(enumerate(casadi.vertsplit(f)))),
-            to_sx.block(entries), to_sx.block(list(enumerate(columns))))
+            to_sx.block(entries), to_sx.block(list(enumerate(columns))),
+            to_sx.block(list(enumerate(others))))
 
 
 _UNARY: dict[type, Callable] = {

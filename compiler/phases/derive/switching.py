@@ -2,21 +2,30 @@
 and the comparisons in `if_else` conditions whose switching surface moves (depends on
 states or time) are frozen on the branch chosen at the last event.
 
+Switches are frozen in every block: explicit assignments, the entries of linear systems and
+the inner assignments and residuals of torn loops, whose Newton iterations then solve on
+the flags' branches; the indicators read the program's values, evaluated after the loops
+are solved.
+
 Each such surface gets a branch flag in a discrete slot (1: the indicator g was positive
-at the last event) and events on g: a zero crossing rising sets the flag to 1, falling to
-0, so CVODE locates every switch by root finding (a surface linear in time: one exactly
+at the last event) and events on g: a crossing rising through +eps sets the flag to 1,
+falling through -eps to 0, with eps the experiment's absolute tolerance (closer to the
+surface the integrator cannot tell its sides apart: the hysteresis keeps a model resting
+on a kink, a damper at zero speed, from switching on rounding noise), so CVODE locates
+every switch by root finding (a surface linear in time: one exactly
 scheduled time event) and never steps across a kink. A switch whose arguments are
 parameters, inputs and discrete variables only is constant between events and stays as
 written (no event); so does everything inside noevent(...).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import sympy
 from sympy.core.relational import GreaterThan, LessThan, StrictGreaterThan, StrictLessThan
 
-from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.ir.linear_system import LinearSystem
+from dynco.compiler.ir.system import Block, ExplicitBlock, OdeSystem
 from dynco.dsl.expr import noevent, symbol
 from dynco.dsl.source import SourceLoc
 from dynco.features.events.ir import LocatedEvent
@@ -32,8 +41,8 @@ _LABEL_CHARS = 60
 class Switching:
     """The frozen assignments and what the flags need."""
 
-    assignments: list[tuple[sympy.Symbol, sympy.Expr]]
-    """The system's assignments in order, each switch on its flag."""
+    system: OdeSystem
+    """The system with every moving switch of its blocks on its flag."""
     flags: list[str]
     """The flags' names (discrete slots after the discrete variables; not recorded); the
     simulation driver sets them at the start from their indicators' signs."""
@@ -41,35 +50,43 @@ class Switching:
     """Per flag, the indicator g (reading the assigned symbols)."""
     labels: list[str]
 
+    @property
+    def assignments(self) -> list[tuple[sympy.Symbol, sympy.Expr]]:
+        """The explicit assignments in order, each switch on its flag."""
+        return self.system.assignments
+
 
 def frozen_switches(ode: OdeSystem) -> Switching | None:
-    """The assignments with every moving switch frozen on a flag; None: no such switch."""
+    """The system with every moving switch frozen on a flag; None: no such switch."""
     steady = {symbol(p.name) for p in ode.parameters}
     steady |= {symbol(v.name) for v in ode.discrete_variables}
     if ode.discrete is not None:
         steady |= {symbol(s.name) for s in ode.discrete.states}
-    freezer = _Freezer(steady, ode.loc)
-    assignments = [freezer.assign(sym, expr) for sym, expr in ode.assignments]
+    freezer = _Freezer(steady, ode.loc, ode.locations)
+    blocks = [freezer.block(block) for block in ode.blocks]
     if not freezer.indicators:
         return None
-    return Switching(assignments, [f.name for f in freezer.flags], freezer.indicators,
-                     freezer.labels)
+    return Switching(replace(ode, blocks=blocks), [f.name for f in freezer.flags],
+                     freezer.indicators, freezer.labels)
 
 
 def switch_events(switching: Switching, values: dict[sympy.Symbol, sympy.Expr],
-                  constant: set[sympy.Symbol], loc: SourceLoc) -> list[LocatedEvent]:
-    """Per flag: an event setting it to 1 when its indicator rises through zero and one
-    setting it to 0 when it falls; a surface rising in time has the one time event its
-    slope allows. One falling in time keeps its root-found rising event: the flags start
-    at 0 and the driver settles them by the events whose conditions hold at the start,
-    so a flag whose indicator is positive then needs it (the slope keeps it from firing
-    later)."""
+                  constant: set[sympy.Symbol], loc: SourceLoc, hysteresis: float
+                  ) -> list[LocatedEvent]:
+    """Per flag: an event setting it to 1 when its indicator rises through +hysteresis and
+    one setting it to 0 when it falls through -hysteresis (root-found); a surface rising in
+    time has the one exact time event its slope allows. One falling in time keeps its
+    root-found rising event: the flags start at 0 and the driver settles them by the
+    events whose conditions hold at the start, so a flag whose indicator is positive then
+    needs it (the slope keeps it from firing later)."""
     events = []
     for flag, indicator, label in zip(switching.flags, switching.indicators, switching.labels):
         g = indicator.xreplace(values)
         timed = {d: crossing_time(g, d, constant) for d in (1, -1)}
         directions = [1] if timed[1] is not None else [1, -1]
-        events += [LocatedEvent(indicator, d, False, timed[d],
+        events += [LocatedEvent(indicator if timed[d] is not None
+                                else indicator - d * sympy.Float(hysteresis),
+                                d, False, timed[d],
                                 [(flag, sympy.Integer(1 if d > 0 else 0))], False, label, loc,
                                 switch=True)
                    for d in directions]
@@ -81,13 +98,30 @@ class _Freezer:
     steady: set[sympy.Symbol]
     """Symbols constant between events; an assigned symbol joins when its value is."""
     loc: SourceLoc
+    """The model's: where a switch's equation is not known."""
+    locations: dict[sympy.Symbol, SourceLoc]
+    """Where the equation of each assigned or solved symbol is written."""
     flags: list[sympy.Symbol] = field(default_factory=list)
     indicators: list[sympy.Expr] = field(default_factory=list)
     labels: list[str] = field(default_factory=list)
     target: str = ""
+    where: SourceLoc | None = None
+
+    def block(self, block: Block) -> Block:
+        """The block with its moving switches frozen, in evaluation order (a solved value
+        is moving: the unknowns of linear systems and torn loops are never steady)."""
+        if isinstance(block, ExplicitBlock):
+            return ExplicitBlock([self.assign(sym, expr) for sym, expr in block.assignments])
+        if isinstance(block, LinearSystem):
+            self.target, self.where = block.label, block.loc
+            return replace(block, matrix={k: self.freeze(e) for k, e in block.matrix.items()},
+                           rhs=[self.freeze(e) for e in block.rhs])
+        inner = [self.assign(sym, expr) for sym, expr in block.inner]
+        self.target, self.where = f"the loop of {', '.join(block.labels)}", block.loc
+        return replace(block, inner=inner, residuals=[self.freeze(r) for r in block.residuals])
 
     def assign(self, sym: sympy.Symbol, expr: sympy.Expr) -> tuple[sympy.Symbol, sympy.Expr]:
-        self.target = sym.name
+        self.target, self.where = sym.name, self.locations.get(sym)
         frozen = self.freeze(expr)
         if not self.moving(frozen):
             self.steady.add(sym)
@@ -134,5 +168,6 @@ class _Freezer:
             text = text[:_LABEL_CHARS - 3] + "..."
         self.flags.append(flag)
         self.indicators.append(indicator)
-        self.labels.append(f"switch {text} in {self.target} ({self.loc.in_generated_code()})")
+        where = self.where or self.loc
+        self.labels.append(f"switch {text} in {self.target} ({where.in_generated_code()})")
         return flag

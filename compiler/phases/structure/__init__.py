@@ -153,7 +153,8 @@ def _explicit(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str],
         variables=demoted + recording.variables, experiment=flat.experiment,
         discrete=schedule(flat), discrete_variables=list(flat.events.variables.values()),
         events=flat.located_events, units=recording.units, aliases=recording.aliases,
-        warnings=_overridden_starts(flat, blocks, differential, demoted))
+        warnings=_overridden_starts(flat, blocks, differential, demoted),
+        locations={sym: node.loc for sym, node in nodes.items()})
 
 
 def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Recording

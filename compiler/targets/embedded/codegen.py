@@ -137,6 +137,11 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
                          "write the model in coordinates that make it an ODE")
     if getattr(model, "discrete", None) is not None:
         _check_sample_steps(model, options)
+    if model.program is not None and model.events is not None:
+        raise DyncoError(f"{model.name} has events and solves linear systems or nonlinear "
+                         "loops numerically, which the embedded target cannot combine yet",
+                         model.events.events[0].loc, "simulate it (CVODE locates its events), "
+                         "or keep events out of multibody models and algebraic loops")
     return _Generator(model, output_names, options).code()
 
 

@@ -39,7 +39,8 @@ def test_a_moving_switch_is_frozen_on_a_flag_with_an_event_each_way(write_model)
     events = model.events.events
     state = [e for e in events if e.indicator.has(symbol("x"))]
     assert [e.direction for e in state] == [1, -1]
-    assert {e.indicator for e in state} == {symbol("x") - 1}
+    # rising through +atol, falling through -atol: the hysteresis band (atol 1e-8 here)
+    assert [e.indicator for e in state] == [symbol("x") - 1 - 1e-8, symbol("x") - 1 + 1e-8]
     flag = state[0].assignments[0][0]
     assert [e.assignments for e in state] == [[(flag, 1)], [(flag, 0)]]
     rhs = dict(model.rhs.results)[0]
