@@ -1,7 +1,8 @@
 """Switches at events in models that solve torn loops and linear systems in C (derive's
 program; compiler/phases/derive/switching.py): a torn loop with a kink in its residual
 and a `when` event, and a multibody ball on a unilateral spring-damper contact, against
-scipy on the same equations with the switching surfaces as event functions."""
+scipy on the same equations with the switching surfaces as event functions; and 50
+saturating states on the CasADi path against their closed form."""
 from __future__ import annotations
 
 import re
@@ -14,7 +15,9 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from dynco.compiler.api import read_csv
-from tests.unit.features.events.test_switching_programs import LOOP
+from dynco.compiler.phases.derive import uses_casadi
+from dynco.compiler.pipeline import run as pipeline_run
+from tests.unit.features.events.test_switching_programs import LOOP, _chain
 
 DYNCO = Path(sys.executable).parent / "dynco"
 A, C = 1.0, 0.5
@@ -136,3 +139,20 @@ def test_a_multibody_contact_switches_at_its_surfaces_and_matches_scipy(write_mo
     np.testing.assert_allclose(res.w[keep], reference[:, 1], rtol=0, atol=1e-5)
     assert res.z.min() < -1e-3 and res.z[keep].max() > 0.05  # in contact, and bounced off
     assert instants >= 4  # touch-downs and lift-offs, located
+
+
+def test_fifty_saturating_states_on_the_casadi_path_switch_at_their_instants(write_model,
+                                                                           tmp_path):
+    """x_i' = a_i - 2 max(x_i - 1, 0), a_i = 0.5 + i/50: x_i = a_i t up to t_i = 1/a_i,
+    then 1 + a_i/2 (1 - exp(-2 (t - t_i)))."""
+    n = 50
+    text = _chain(n)
+    assert uses_casadi(pipeline_run(write_model(text), through="structure").system)
+    res, stats = _run(write_model, text, tmp_path)
+    assert re.search(rf"events at {n} instants", stats), stats
+    t = res.time
+    for i in range(n):
+        a = 0.5 + i / n
+        ti = 1 / a
+        exact = np.where(t < ti, a * t, 1 + a / 2 * (1 - np.exp(-2 * (t - ti))))
+        np.testing.assert_allclose(res[f"x{i}"], exact, rtol=0, atol=1e-8)

@@ -22,7 +22,10 @@ def test_quarter_car_rests_in_its_static_equilibrium():
 def test_quarter_car_free_response_is_the_linear_two_mass_oscillator():
     # a 1 mm bump, symmetric damper, no progression: the textbook linear quarter car
     params = {"h_bump": 1e-3, "d_reb": D, "s_prog": 1e3}
-    res = simulate(QUARTER, params=params)
+    # at rtol 1e-10: the damper's switch restarts CVODE at every zero of the travel rate
+    # (its branches are alike here), and at the model's 1e-8 each restart leaves wheel
+    # speed errors of 1e-7 m/s, as large as those the bump itself leaves without events
+    res = simulate(QUARTER, params=params, rtol=1e-10, atol=1e-11)
     stiffness = np.array([[K_S, -K_S], [-K_S, K_S + K_T]])
     damping = np.array([[D, -D], [-D, D + D_T]])
     mass_inv = np.diag([1 / M_B, 1 / M_W])
