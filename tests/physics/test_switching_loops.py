@@ -15,8 +15,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from dynco.compiler.api import read_csv
-from dynco.compiler.phases.derive import uses_casadi
 from dynco.compiler.pipeline import run as pipeline_run
+from dynco.compiler.targets.simulation import generate
 from tests.unit.features.events.test_switching_programs import LOOP, _chain
 
 DYNCO = Path(sys.executable).parent / "dynco"
@@ -147,7 +147,7 @@ def test_fifty_saturating_states_on_the_casadi_path_switch_at_their_instants(wri
     then 1 + a_i/2 (1 - exp(-2 (t - t_i)))."""
     n = 50
     text = _chain(n)
-    assert uses_casadi(pipeline_run(write_model(text), through="structure").system)
+    assert pipeline_run(write_model(text), target=generate).derived.rhs.in_order  # CasADi's
     res, stats = _run(write_model, text, tmp_path)
     assert re.search(rf"events at {n} instants", stats), stats
     t = res.time
