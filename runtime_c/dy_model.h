@@ -182,13 +182,19 @@ typedef struct dy_model {
     /* A DAE for IDA: F(t, x, xp) = 0 in the n_states unknowns x, of which the
      * first n_differential are differential (xp their derivatives) and the rest
      * algebraic (their xp unused); rhs and jac are NULL, and start() gives every
-     * unknown's start value or guess. residual NULL: an ODE. */
+     * unknown's start value or guess. residual (and residual_d) NULL: an ODE. */
     int n_differential;
     void (*residual)(double t, const double *x, const double *xp, const double *p,
                      double *r);
     /* J = dF/dx + cj dF/dxp by its structural nonzeros, as jac's J above */
     void (*residual_jac)(double t, const double *x, const double *xp,
                          const double *p, double cj, double *J);
+    /* A DAE with discrete states or events (n_discrete > 0) gives these, which
+     * read d, in place of residual and residual_jac (then NULL) */
+    void (*residual_d)(double t, const double *x, const double *xp, const double *p,
+                       const double *d, double *r);
+    void (*residual_jac_d)(double t, const double *x, const double *xp,
+                           const double *p, const double *d, double cj, double *J);
     /* [n_states]: 1 where start() gives a declared start value of an algebraic
      * unknown (a state the constraints determine): the driver warns when the
      * consistent initial values differ from it */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dy_events.h"
 #include "dy_ode.h"
 
 typedef dy_callbacks run_state;
@@ -31,12 +32,7 @@ int dy_ode_rhs(sunrealtype t, N_Vector x, N_Vector xdot, void *user)
 static int event_roots(sunrealtype t, N_Vector x, sunrealtype *g, void *user)
 {
     dy_callbacks *rs = user;
-    const dy_model *m = rs->m;
-    int k;
-    m->event_indicators(t, NV_DATA_S(x), rs->p, rs->d, g);
-    for (k = 0; k < m->n_events; ++k)
-        if (m->event_timed[k])
-            g[k] = 1.0;
+    dy_events_roots(rs->m, t, NV_DATA_S(x), rs->p, rs->d, g);
     return 0;
 }
 
@@ -360,251 +356,24 @@ static int restart(ode_run *r, double t, const char *what)
  * k * base_period and i * output_interval meant to coincide do. */
 #define SAMPLE_COINCIDENCE 1e-9
 
-/* ---- events (dy_model.h) --------------------------------------------- */
-
-/* Rounds of actions at one instant before the run stops as chattering. */
-#define MAX_EVENT_ITERATIONS 100
-/* How far (relative to max(|t|, 1)) after a switch the new branch is followed
- * to see whether it crosses straight back (a sliding mode). */
-#define SLIDING_LOOKAHEAD 1e-8
-
-/* The run's events, and where their rows go. */
-typedef struct {
-    const dy_model *m;
-    const dy_options *o;
-    dy_run *run;                       /* the CSV and the row buffer */
-    double *g, *times, *pre_x, *pre_d; /* [n_events] [n_events] [n_states] [n_discrete] */
-    double *g_ahead, *x_ahead, *xdot;  /* [n_events] [n_states] [n_states]  */
-    int *roots;                        /* [n_events] the integrator's root info */
-    unsigned char *holds;              /* condition k held at the last look */
-    unsigned char *fired;              /* event k fires in this round      */
-    unsigned char *fired_now;          /* event k fired at this instant    */
-    double last_time;                  /* of the last event's rows; -INFINITY none */
-    long instants;                     /* at which events fired (--stats)  */
-    int stopped;                       /* a stop: true event fired         */
-} event_run;
-
-static int condition_holds(const dy_model *m, int k, double g)
-{
-    double v = m->event_direction[k] * g;
-    return m->event_inclusive[k] ? v >= 0.0 : v > 0.0;
-}
-
-static void events_free(event_run *ev)
-{
-    free(ev->g);
-    free(ev->roots);
-    free(ev->holds);
-}
-
-/* The indicators a moment (SLIDING_LOOKAHEAD) after t, an Euler step on the
- * branches chosen now, in ev->g_ahead. */
-static void look_ahead(event_run *ev, double t, const double *x, const double *p,
-                       const double *d)
-{
-    const dy_model *m = ev->m;
-    double h = SLIDING_LOOKAHEAD * (fabs(t) > 1.0 ? fabs(t) : 1.0);
-    int i;
-    dy_call_model(m->rhs_d, m->rhs, t, x, p, d, ev->xdot);
-    for (i = 0; i < m->n_states; ++i)
-        ev->x_ahead[i] = x[i] + h * ev->xdot[i];
-    m->event_indicators(t + h, ev->x_ahead, p, d, ev->g_ahead);
-}
-
-/* At the start, and after a sample moved the discrete states, every switch
- * takes the branch of its indicator's sign (on the surface itself: the sign a
- * moment later, where the state moves into), in rounds until no flag changes
- * (a switch inside another settles first). */
-static void settle_switches(event_run *ev, double t, double *x, const double *p,
-                            double *d)
-{
-    const dy_model *m = ev->m;
-    int k, round, changed = 1;
-    if (m->event_switch == NULL)
-        return;
-    for (round = 0; changed && round < MAX_EVENT_ITERATIONS; ++round) {
-        changed = 0;
-        m->event_indicators(t, x, p, d, ev->g);
-        look_ahead(ev, t, x, p, d);
-        for (k = 0; k < m->n_events; ++k) {
-            double g = ev->g[k] != 0.0 ? ev->g[k] : ev->g_ahead[k];
-            if (!m->event_switch[k] || !condition_holds(m, k, g))
-                continue;
-            memcpy(ev->pre_d, d, (size_t)m->n_discrete * sizeof *d);
-            m->event_action(k, t, x, p, d, x, ev->pre_d);
-            changed |= memcmp(ev->pre_d, d, (size_t)m->n_discrete * sizeof *d) != 0;
-        }
-    }
-}
-
-/* Returns 0, or -1 out of memory. The switches take their branches; the
- * conditions that hold at the start do not fire: an event fires when its
- * condition starts to hold. */
-static int events_create(event_run *ev, const dy_model *m, const dy_options *o,
-                         dy_run *run, double *x, const double *p, double *d)
-{
-    size_t ne = (size_t)m->n_events;
-    memset(ev, 0, sizeof *ev);
-    ev->m = m;
-    ev->o = o;
-    ev->run = run;
-    ev->last_time = -INFINITY;
-    ev->g = calloc(3 * ne + 3 * (size_t)m->n_states + (size_t)m->n_discrete + 1,
-                   sizeof *ev->g);
-    ev->roots = calloc(ne + 1, sizeof *ev->roots);
-    ev->holds = calloc(3 * ne + 1, 1);
-    if (ev->g == NULL || ev->roots == NULL || ev->holds == NULL) {
-        events_free(ev);
-        return -1;
-    }
-    ev->times = ev->g + ne;
-    ev->pre_x = ev->times + ne;
-    ev->pre_d = ev->pre_x + m->n_states;
-    ev->g_ahead = ev->pre_d + m->n_discrete;
-    ev->x_ahead = ev->g_ahead + ne;
-    ev->xdot = ev->x_ahead + m->n_states;
-    ev->fired = ev->holds + ne;
-    ev->fired_now = ev->fired + ne;
-    if (ne > 0) {
-        size_t k;
-        settle_switches(ev, 0.0, x, p, d);
-        m->event_indicators(0.0, x, p, d, ev->g);
-        for (k = 0; k < ne; ++k)
-            ev->holds[k] = (unsigned char)condition_holds(m, (int)k, ev->g[k]);
-        m->event_times(p, d, ev->times);
-    }
-    return 0;
-}
-
-/* the next instant after t at which a timed event fires; INFINITY: none */
-static double next_timed_event(const event_run *ev, double t)
-{
-    double next = INFINITY;
-    int k;
-    for (k = 0; k < ev->m->n_events; ++k)
-        if (ev->m->event_timed[k] && ev->times[k] > t && ev->times[k] < next)
-            next = ev->times[k];
-    return next;
-}
-
-/* One round: the fired events' actions in declaration order, then which
- * conditions start to hold because of them. Returns whether any does. */
-static int event_round(event_run *ev, double t, double *x, const double *p, double *d)
-{
-    const dy_model *m = ev->m;
-    int k, again = 0;
-    for (k = 0; k < m->n_events; ++k) {
-        if (!ev->fired[k])
-            continue;
-        ev->fired_now[k] = 1;
-        m->event_action(k, t, x, p, d, ev->pre_x, ev->pre_d);
-        ev->stopped |= m->event_stop[k];
-    }
-    m->event_indicators(t, x, p, d, ev->g);
-    for (k = 0; k < m->n_events; ++k) {
-        int holds = condition_holds(m, k, ev->g[k]);
-        ev->fired[k] = (unsigned char)(holds && !ev->holds[k]);
-        ev->holds[k] = (unsigned char)holds;
-        again |= ev->fired[k];
-    }
-    return again;
-}
-
-/* After a switch: a switch event that did not fire now but whose condition
- * would start to hold a moment later on the branches just chosen (an Euler
- * step of SLIDING_LOOKAHEAD): the new branch drives the state straight back
- * across the surface, a sliding mode that events cannot follow. Returns that
- * event, or -1. */
-static int sliding_switch(event_run *ev, double t, const double *x, const double *p,
-                          const double *d)
-{
-    const dy_model *m = ev->m;
-    int k, switched = 0;
-    if (m->event_switch == NULL)
-        return -1;
-    for (k = 0; k < m->n_events; ++k)
-        switched |= m->event_switch[k] && ev->fired_now[k];
-    if (!switched)
-        return -1;
-    look_ahead(ev, t, x, p, d);
-    for (k = 0; k < m->n_events; ++k)
-        if (m->event_switch[k] && !m->event_timed[k] && !ev->fired_now[k] &&
-            !ev->holds[k] && condition_holds(m, k, ev->g_ahead[k]))
-            return k;
-    return -1;
-}
-
-/* The events that fire at t (ev->fired), then each one whose condition the
- * actions make hold, until none does: a row before and one after (none when
- * only switches fired: the output grid of a model stays as it was). Returns
- * 0, or DY_EXIT_SIMULATION when the rounds do not settle (chattering). */
-static int handle_events(event_run *ev, double t, double *x, const double *p, double *d)
-{
-    const dy_model *m = ev->m;
-    int k, round, rows = 0;
-    for (k = 0; k < m->n_events; ++k) /* a switch alone writes no rows */
-        rows |= ev->fired[k] && (m->event_switch == NULL || !m->event_switch[k]);
-    if (rows && dy_run_row(ev->run, m, ev->o, t, x, p) != 0)
-        return DY_EXIT_SIMULATION;
-    memcpy(ev->pre_x, x, (size_t)m->n_states * sizeof *x);
-    memcpy(ev->pre_d, d, (size_t)m->n_discrete * sizeof *d);
-    /* the conditions as they were just before: they changed since the last look */
-    m->event_indicators(t, x, p, d, ev->g);
-    for (k = 0; k < m->n_events; ++k) {
-        ev->holds[k] = (unsigned char)(ev->fired[k] || condition_holds(m, k, ev->g[k]));
-        ev->fired_now[k] = 0;
-    }
-    for (round = 1; event_round(ev, t, x, p, d); ++round) {
-        if (round == MAX_EVENT_ITERATIONS) {
-            for (k = 0; !ev->fired[k]; ++k)
-                ;
-            dy_csv_flush(&ev->run->csv);
-            fprintf(dy_messages(), "dynco: event %s chatters at t = %.9g: it fires again "
-                                   "after %d rounds of actions at that instant\n",
-                    m->event_names[k], t, MAX_EVENT_ITERATIONS);
-            return DY_EXIT_SIMULATION;
-        }
-    }
-    k = sliding_switch(ev, t, x, p, d);
-    if (rows && dy_run_row(ev->run, m, ev->o, t, x, p) != 0)
-        return DY_EXIT_SIMULATION;
-    if (k >= 0) {
-        dy_csv_flush(&ev->run->csv);
-        fprintf(dy_messages(), "dynco: %s chatters at t = %.9g: its branch would switch "
-                               "straight back (a sliding mode, which events cannot "
-                               "follow); wrap the expression in noevent(...) or smooth it\n",
-                m->event_names[k], t);
-        return DY_EXIT_SIMULATION;
-    }
-    m->event_times(p, d, ev->times);
-    if (rows)
-        ev->last_time = t;
-    ++ev->instants;
-    return 0;
-}
-
 /* Marks the events that fire at t: those whose root the integrator found
  * (flag DY_STEP_ROOT), or the timed ones due at t. */
-static void mark_fired(event_run *ev, ode_run *r, int flag, double t)
+static void mark_fired(dy_events *ev, ode_run *r, int flag, double t)
 {
-    int k;
     if (flag == DY_STEP_ROOT)
         r->s->ops->root_info(r->s->mem, ev->roots);
-    for (k = 0; k < ev->m->n_events; ++k)
-        ev->fired[k] = (unsigned char)(flag == DY_STEP_ROOT
-                                           ? ev->roots[k] != 0
-                                           : ev->m->event_timed[k] && ev->times[k] == t);
+    dy_events_mark(ev, flag == DY_STEP_ROOT ? ev->roots : NULL, t);
 }
 
 /* Advances to t (the integrator not beyond stop) through the events on the
  * way, each located and handled. Returns 0 (ev->stopped: a stop event ended
  * the run), or DY_EXIT_SIMULATION: *flag < 0 when the integrator failed, else
  * reported here. */
-static int advance_through_events(ode_run *r, event_run *ev, double *tcur,
+static int advance_through_events(ode_run *r, dy_events *ev, double *tcur,
                                   double t, double stop, double *d, int *flag)
 {
     while (!ev->stopped) {
-        double te = next_timed_event(ev, *tcur);
+        double te = dy_events_next_time(ev, *tcur);
         double target = te < t ? te : t;
         int status;
         *flag = advance(r, tcur, target, te < stop ? te : stop);
@@ -613,7 +382,7 @@ static int advance_through_events(ode_run *r, event_run *ev, double *tcur,
         if (*flag != DY_STEP_ROOT && target < te)
             return 0; /* reached t, no event on the way */
         mark_fired(ev, r, *flag, *tcur);
-        status = handle_events(ev, *tcur, r->x, r->rs.p, d);
+        status = dy_events_handle(ev, *tcur, r->x, r->rs.p, d);
         if (status == 0)
             status = restart(r, *tcur, "event");
         if (status != 0)
@@ -670,7 +439,7 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
     long n = run->n_intervals;
     double *d = run->d;
     ode_run r;
-    event_run ev;
+    dy_events ev;
     double tcur = 0.0;
     double tol = SAMPLE_COINCIDENCE * m->base_period;
     double sample = m->base_period > 0.0 ? m->base_period : INFINITY;
@@ -682,7 +451,7 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
         ode_run_close(&r);
         return status;
     }
-    if (events_create(&ev, m, o, run, r.x, p, d) != 0) {
+    if (dy_events_create(&ev, m, o, run, r.x, p, d, NULL) != 0) {
         fputs("dynco: out of memory\n", dy_messages());
         ode_run_close(&r);
         return DY_EXIT_IO;
@@ -696,7 +465,7 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
             if (status != 0 || ev.stopped)
                 break;
             m->discrete_update(ts, r.x, p, d, tick);
-            settle_switches(&ev, ts, r.x, p, d);
+            dy_events_settle(&ev, ts, r.x, p, d);
             status = restart(&r, ts, "sample");
             sample = (double)++tick * m->base_period;
         }
@@ -714,7 +483,7 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
         if (!ev.stopped && ev.last_time != tout) /* an event wrote this row */
             status = dy_run_row(run, m, o, tout, r.x, p);
     }
-    events_free(&ev);
+    dy_events_free(&ev);
     if (o->stats && m->n_events > 0)
         fprintf(dy_messages(), "dynco: events at %ld instants\n", ev.instants);
     ode_run_close(&r);

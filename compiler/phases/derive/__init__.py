@@ -1,6 +1,8 @@
 """derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy
 
 from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
@@ -22,7 +24,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     recorded = recorded_columns(ode)
     switches = None
     if ode.implicit is not None:
-        return residual_model(ode, recorded, column_units(ode, recorded))
+        return _residual_model(ode, recorded, switching)
     if ode.linear_systems or ode.torn_blocks:
         rhs, jacobian, column_block, program = program_blocks(ode, recorded)
         values = None
@@ -53,6 +55,19 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
         jacobian_pattern=(pattern_of(len(ode.states), [slot for slot, _ in jacobian.results])
                           if analytic else None),
         **_discrete_blocks(ode, program, values, switches))
+
+
+def _residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
+                    switching: bool) -> DerivedModel:
+    """A DAE for IDA (derive/residual.py) with its sampled blocks and events, the moving
+    switches of its residuals frozen on flags where the target locates events."""
+    dae = ode.implicit
+    named = [(symbol(f"residual {i}"), r) for i, r in enumerate(dae.residuals)]
+    switches = frozen_switches(ode, named) if switching else None
+    residuals = [r for _, r in (named if switches is None else switches.assignments)]
+    model = residual_model(ode, recorded, column_units(ode, recorded),
+                           discrete_names(ode) + (switches.flags if switches else []), residuals)
+    return replace(model, **_discrete_blocks(ode, None, dae.definitions, switches))
 
 
 CASADI_STATES = 50

@@ -16,8 +16,11 @@ CJ = symbol("dy_cj")
 
 
 def residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
-                   units: list[str | None]) -> DerivedModel:
-    """Residuals, Jacobian, guesses and recorded columns in the unknowns."""
+                   units: list[str | None], discrete: list[str],
+                   residuals: list[sympy.Expr]) -> DerivedModel:
+    """Residuals, Jacobian, guesses and recorded columns in the unknowns; `discrete`: the
+    discrete slots' names, `residuals`: the system's, its switches frozen where events
+    locate them (derive/switching.py)."""
     dae = ode.implicit
     n = len(dae.unknowns)
     n_free = sum(1 for p in ode.parameters if p.free)
@@ -31,21 +34,21 @@ def residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
         columns=shared_subexpressions(
             [(i, e.xreplace(dae.definitions)) for i, (_, e) in enumerate(recorded)]),
         experiment=ode.experiment,
-        layout=storage_layout([u.name for u in dae.unknowns], ode.parameters, n_free, [],
+        layout=storage_layout([u.name for u in dae.unknowns], ode.parameters, n_free, discrete,
                               None, [name for name, _ in recorded], dae.derivatives),
         column_units=units,
         implicit=ImplicitCode(len(dae.derivatives),
-                              shared_subexpressions(list(enumerate(dae.residuals))),
-                              *jacobian_code(n, _jacobian(dae, n)), dae.declared,
+                              shared_subexpressions(list(enumerate(residuals))),
+                              *jacobian_code(n, _jacobian(dae, residuals, n)), dae.declared,
                               dae.reduced))
 
 
-def _jacobian(dae, n: int) -> list[Nonzero]:
+def _jacobian(dae, residuals: list[sympy.Expr], n: int) -> list[Nonzero]:
     """The nonzero entries of dF/dx + cj dF/dx'."""
     columns = {u: j for j, u in enumerate(dae.unknowns)}
     columns_prime = {d: j for j, d in enumerate(dae.derivatives)}
     entries: dict[int, sympy.Expr] = {}
-    for row, residual in enumerate(dae.residuals):
+    for row, residual in enumerate(residuals):
         for sym in residual.free_symbols:
             for column_of, factor in ((columns, 1), (columns_prime, CJ)):
                 if sym in column_of:

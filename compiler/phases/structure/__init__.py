@@ -159,12 +159,7 @@ def _explicit(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str],
 def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Recording
               ) -> OdeSystem:
     """The residual system F(t, y, y') = 0: differential states first, then the algebraic
-    unknowns (demoted states first)."""
-    if flat.discrete or flat.located_events:
-        loc = flat.discrete[0].loc if flat.discrete else flat.located_events[0].loc
-        raise DyncoError(f"{flat.name} is a DAE for IDA and has discrete blocks or events, "
-                         "which the IDA target cannot combine yet", loc,
-                         "keep discrete blocks and events out of models that need IDA")
+    unknowns (demoted states first); sampled blocks and events as on the ODE path."""
     derivatives = [derivative_symbol(n) for n in reduced.differential]
     algebraic = [symbol(n) for n in reduced.demoted]
     algebraic += [u for u in reduced.unknowns if u not in derivatives and u not in algebraic]
@@ -187,7 +182,8 @@ def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Record
         flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
         [], [], outputs=[(n, out.expr) for n, out in flat.outputs.items()],
         variables=recording.variables, experiment=flat.experiment, units=recording.units,
-        aliases=recording.aliases,
+        aliases=recording.aliases, discrete=schedule(flat),
+        discrete_variables=list(flat.events.variables.values()), events=flat.located_events,
         implicit=ImplicitSystem(unknowns, derivatives, residuals, guesses, declared, expanded,
                                 reduced.differentiated > 0))
 
