@@ -1,8 +1,8 @@
 """Events, samples and switches in DAEs on IDA (runtime_c/dy_ida_main.c with dy_events.c):
-a Cartesian pendulum hitting a stop against its angle form (scipy, the equations written
-here), a thermostat with hysteresis and an algebraic heater power against the closed form
-and the same model on CVODE, a sampled controller on a DAE plant, and a saturated force in
-a DAE with the same event count as on CVODE."""
+a Cartesian pendulum hitting a stop (examples/dae/pendulum_stop.yaml) against its angle
+form (scipy, the equations written here), a thermostat with hysteresis and an algebraic
+heater power against the closed form and the same model on CVODE, a sampled controller on
+a DAE plant, and a saturated force in a DAE with the same event count as on CVODE."""
 from __future__ import annotations
 
 import re
@@ -15,16 +15,11 @@ from scipy.integrate import solve_ivp
 
 from dynco.compiler import simulate
 from dynco.compiler.api import read_csv
-from tests.unit.structure.test_index_reduction import PENDULUM
 
 DYNCO = Path(sys.executable).parent / "dynco"
 G, L, THETA0, WALL, E = 9.81, 1.0, 0.5, -0.3, 0.8
 
-PENDULUM_STOP = PENDULUM.replace(
-    "  theta0: {value: 0.5}\n",
-    "  theta0: {value: 0.5}\n  wall: {value: -0.3, unit: m}\n  e: {value: 0.8}\n").replace(
-    "experiment:",
-    "events:\n  - when: x < wall\n    set: {vx: -e*pre(vx), vy: -e*pre(vy)}\nexperiment:")
+PENDULUM_STOP = Path(__file__).parents[2] / "examples" / "dae" / "pendulum_stop.yaml"
 
 
 def _angle_pendulum_with_stop(stop_time: float):
@@ -54,11 +49,11 @@ def _event_rows(time: np.ndarray) -> np.ndarray:
     return np.flatnonzero(time[1:] == time[:-1])
 
 
-def test_a_cartesian_pendulum_bounces_off_a_stop_like_its_angle_form(write_model):
+def test_a_cartesian_pendulum_bounces_off_a_stop_like_its_angle_form():
     """Index 3 with a reinit: impacts at the angle form's times, positions along it, and
     after each impact the algebraic unknowns consistent again (vy on the velocity
     constraint, the tension from the new speed): IDACalcIC after the event."""
-    res = simulate(write_model(PENDULUM_STOP))
+    res = simulate(PENDULUM_STOP)
     pieces, impacts = _angle_pendulum_with_stop(res.time[-1])
     events = _event_rows(res.time)
     assert len(events) == len(impacts) >= 3

@@ -1,7 +1,8 @@
 """Which switching functions get events (compiler/phases/derive/switching.py), without a C
 compiler: moving switches frozen on flags with events on their indicators, a switch of
 parameters and inputs alone and everything under noevent() left as written, a surface
-linear in time one exact time event, and the embedded target's derive untouched."""
+linear in time one exact time event, the embedded target's derive untouched, and a DAE's
+residuals frozen like the ODE's assignments."""
 from __future__ import annotations
 
 import sympy
@@ -79,3 +80,35 @@ def test_python_dsl_noevent_is_the_files(write_model):
     assert built.rhs.results == read.rhs.results
     assert [e.indicator for e in built.events.events] == [
         e.indicator for e in read.events.events]
+
+
+DAE = """
+model: SaturatedDae
+parameters:
+  Fmax: {value: 3}
+states:
+  x: {start: 0}
+  v: {start: 0}
+variables:
+  F: {}
+equations:
+  - der(x) = v
+  - der(v) = F - v
+  - F = min(max(20*(1 - x) - 4*v, -Fmax), Fmax)
+experiment: {solver: ida}
+"""
+
+
+def test_a_dae_freezes_its_residuals_switches_on_flags(write_model):
+    """On IDA the residuals' moving switches get flags and events each way as the ODE's
+    do, the indicators in the unknowns (the inner max's first), the flags in d."""
+    model = derive(run(write_model(DAE), through="structure").system, switching=True)
+    residuals = [e for _, e in model.implicit.residual.results]
+    assert not any(r.has(sympy.Min) or r.has(sympy.Max) for r in residuals)
+    events = model.events.events
+    assert all(e.switch for e in events) and [e.direction for e in events] == [1, -1, 1, -1]
+    inner = -symbol("Fmax") + 4 * symbol("v") + 20 * symbol("x") - 20
+    assert events[0].indicator == events[1].indicator == inner
+    assert [e.assignments for e in events[:2]] == [[("_switch0", 1)], [("_switch0", 0)]]
+    assert model.layout.names["d"] == ["_switch0", "_switch1"]
+    assert residuals[2].has(symbol("_switch0")) and residuals[2].has(symbol("_switch1"))
