@@ -6,7 +6,7 @@ from dataclasses import replace
 import sympy
 
 from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
-from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.ir.system import ExplicitBlock, OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 from dynco.compiler.phases.derive.layout import storage_layout
 from dynco.compiler.phases.derive.program import program_blocks
@@ -62,9 +62,11 @@ def _residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
     """A DAE for IDA (derive/residual.py) with its sampled blocks and events, the moving
     switches of its residuals frozen on flags where the target locates events."""
     dae = ode.implicit
-    named = [(symbol(f"residual {i}"), r) for i, r in enumerate(dae.residuals)]
-    switches = frozen_switches(ode, named) if switching else None
-    residuals = [r for _, r in (named if switches is None else switches.assignments)]
+    # the residuals as one block of named assignments, which the switches freeze in order
+    named = ExplicitBlock([(symbol(f"residual {i}"), r) for i, r in enumerate(dae.residuals)])
+    switches = frozen_switches(replace(ode, blocks=[named])) if switching else None
+    residuals = [r for _, r in (named.assignments if switches is None
+                                else switches.assignments)]
     model = residual_model(ode, recorded, column_units(ode, recorded),
                            discrete_names(ode) + (switches.flags if switches else []), residuals)
     return replace(model, **_discrete_blocks(ode, None, dae.definitions, switches))

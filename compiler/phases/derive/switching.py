@@ -42,18 +42,14 @@ class Switching:
     labels: list[str]
 
 
-def frozen_switches(ode: OdeSystem,
-                    assignments: list[tuple[sympy.Symbol, sympy.Expr]] | None = None
-                    ) -> Switching | None:
-    """The assignments (the system's, or a DAE's residuals named as given) with every
-    moving switch frozen on a flag; None: no such switch."""
+def frozen_switches(ode: OdeSystem) -> Switching | None:
+    """The assignments with every moving switch frozen on a flag; None: no such switch."""
     steady = {symbol(p.name) for p in ode.parameters}
     steady |= {symbol(v.name) for v in ode.discrete_variables}
     if ode.discrete is not None:
         steady |= {symbol(s.name) for s in ode.discrete.states}
     freezer = _Freezer(steady, ode.loc)
-    assignments = [freezer.assign(sym, expr) for sym, expr in
-                   (ode.assignments if assignments is None else assignments)]
+    assignments = [freezer.assign(sym, expr) for sym, expr in ode.assignments]
     if not freezer.indicators:
         return None
     return Switching(assignments, [f.name for f in freezer.flags], freezer.indicators,
