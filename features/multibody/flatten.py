@@ -45,8 +45,15 @@ def prefixed_multibody(system: mb.MultibodyIR, prefix: str, rename: Rename) -> m
                                                 point=vector(m.point),
                                                 resolved_in=frame(m.resolved_in))
                 for n, m in system.measures.items()}
+    constraints = {prefix + n: dataclasses.replace(c, name=prefix + n, expr=rename(c.expr),
+                                                   body=prefix + c.body if c.body else "",
+                                                   radius=rename(c.radius),
+                                                   tyre_radius=rename(c.tyre_radius))
+                   for n, c in system.constraints.items()}
     return mb.MultibodyIR(system.loc, coordinates, speeds, frames, bodies, forces, springs,
-                          measures, None if system.gravity is None else vector(system.gravity))
+                          measures, None if system.gravity is None else vector(system.gravity),
+                          constraints, [prefix + n for n in system.dependent],
+                          system.dependent_loc)
 
 
 def merge_multibody(into: mb.MultibodyIR | None, other: mb.MultibodyIR) -> mb.MultibodyIR:
@@ -60,5 +67,8 @@ def merge_multibody(into: mb.MultibodyIR | None, other: mb.MultibodyIR) -> mb.Mu
     into.forces.extend(other.forces)
     into.springs.extend(other.springs)
     into.measures.update(other.measures)
+    into.constraints.update(other.constraints)
+    into.dependent.extend(other.dependent)
+    into.dependent_loc = into.dependent_loc or other.dependent_loc
     into.gravity = into.gravity or other.gravity
     return into

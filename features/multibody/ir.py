@@ -132,6 +132,30 @@ MEASURE_QUANTITIES = ("position", "velocity", "angular_velocity")
 
 
 @dataclass
+class Constraint:
+    """A constraint on the motion (features/multibody/constraints.py).
+
+    position: `expr` = f(y, t) = 0 (holonomic); velocity: `expr` = g(y, z, t) = 0, linear
+    in the speeds (nonholonomic); rolling: the wheel `body` (its frame's origin the wheel
+    centre, `axle` an axis of that frame) rolls without slip on the ground z = 0 of the
+    world; `height` also makes its contact height a position constraint.
+    """
+
+    name: str
+    kind: str
+    loc: SourceLoc
+    expr: sympy.Expr = sympy.Integer(0)
+    body: str = ""
+    radius: sympy.Expr = sympy.Integer(0)
+    tyre_radius: sympy.Expr = sympy.Integer(0)
+    axle: int = 1
+    height: bool = False
+
+
+CONSTRAINT_KINDS = ("position", "velocity", "rolling")
+
+
+@dataclass
 class MultibodyIR:
     loc: SourceLoc
     coordinates: dict[str, Coordinate] = field(default_factory=dict)
@@ -143,6 +167,10 @@ class MultibodyIR:
     measures: dict[str, Measure] = field(default_factory=dict)
     gravity: Vector | None = None
     """Gravitational acceleration in world components, applied to every body."""
+    constraints: dict[str, Constraint] = field(default_factory=dict)
+    dependent: list[str] = field(default_factory=list)
+    """Coordinates and speeds solved from the constraints instead of integrated."""
+    dependent_loc: SourceLoc | None = None
 
     def member_kind(self, name: str) -> str | None:
         """What `name` is to the rest of the model: coordinates and speeds are states."""

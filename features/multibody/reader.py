@@ -8,13 +8,15 @@ from dynco.dsl.source import DyncoError
 from dynco.dsl.yaml.nodes import NodeReader
 from dynco.features.multibody import ir as mb
 
-SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures")
+SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures",
+                "constraints", "dependent")
 COORDINATE_KEYS = ("start", "unit", "doc")
 SPEED_KEYS = ("start", "unit", "doc", "rate_of", "frame", "velocity", "angular_velocity")
 FRAME_KEYS = ("parent", "rotate", "translate")
 BODY_KEYS = ("frame", "mass", "cg", "inertia", "doc")
 FORCE_KEYS = ("body", "point", "force", "torque", "in", "reaction")
 SPRING_KEYS = ("between", "points", "stiffness", "damping", "length")
+CONSTRAINT_KEYS = mb.CONSTRAINT_KINDS + ("radius", "tyre_radius", "axle", "height")
 MEASURE_KEYS = ("frame", "point", "in", "unit", "doc") + mb.MEASURE_QUANTITIES
 ZERO: mb.Vector = (sympy.Integer(0),) * 3
 
@@ -191,3 +193,49 @@ class _Section:
                 self.vector(fields["point"], f"point of {name}") if "point" in fields else ZERO,
                 self.r.text(fields["in"], "in") if "in" in fields else mb.WORLD,
                 self.r.unit(fields, name), self.r.doc(fields, name), loc)
+
+    def constraints(self, system: mb.MultibodyIR, node: Node) -> None:
+        for name, key_node, value in self.r.entries(node, "constraints"):
+            what = f"constraint {name}"
+            fields = {k: v for k, _, v in self.r.entries(value, what, CONSTRAINT_KEYS)}
+            loc = self.r.loc(key_node)
+            kinds = [k for k in mb.CONSTRAINT_KINDS if k in fields]
+            if len(kinds) != 1:
+                raise DyncoError(f"{what} needs exactly one of "
+                                 f"{', '.join(mb.CONSTRAINT_KINDS)}", loc,
+                                 "e.g. `loop: {position: \"l1*cos(q1) - l3*cos(q3) - d\"}`, "
+                                 "`blade: {velocity: \"-sin(th)*ux + cos(th)*uy\"}` or "
+                                 "`contact: {rolling: wheel, radius: R}`")
+            constraint = mb.Constraint(name, kinds[0], loc)
+            if kinds[0] != "rolling":
+                constraint.expr = self.r.expression(fields[kinds[0]], f"{kinds[0]} of {what}")
+                system.constraints[name] = constraint
+                continue
+            if "radius" not in fields:
+                raise DyncoError(f"rolling {what} has no radius", loc,
+                                 "give the wheel's `radius:` (and `tyre_radius:` for a torus)")
+            constraint.body = self.r.text(fields["rolling"], f"body of {what}")
+            constraint.radius = self.r.expression(fields["radius"], f"radius of {what}",
+                                                  numeric=True)
+            if "tyre_radius" in fields:
+                constraint.tyre_radius = self.r.expression(
+                    fields["tyre_radius"], f"tyre_radius of {what}", numeric=True)
+            if "axle" in fields:
+                constraint.axle = self.axis(fields["axle"], f"axle of {what}")
+            if "height" in fields:
+                constraint.height = self.flag(fields["height"], f"height of {what}")
+            system.constraints[name] = constraint
+
+    def flag(self, node: Node, what: str) -> bool:
+        value = self.r.scalar(node, what)
+        if not isinstance(value, bool):
+            raise DyncoError(f"{what} must be true or false", self.r.loc(node))
+        return value
+
+    def dependent(self, system: mb.MultibodyIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("dependent must be a list of coordinates and speeds",
+                             self.r.loc(node), "e.g. dependent: [q2, q3, u2, u3]")
+        system.dependent = [self.r.text(item, "a dependent coordinate or speed")
+                            for item in node.value]
+        system.dependent_loc = self.r.loc(node)

@@ -11,6 +11,7 @@ from dynco.dsl.ir import model as ir
 from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
+from dynco.features.multibody.constraint_checks import check_constraints
 
 MemberKind = Callable[[ir.ModelIR, str], "str | None"]
 
@@ -37,6 +38,7 @@ class _Checker:
         self.bodies()
         self.forces()
         self.measures()
+        check_constraints(self.model, self.system)
 
     def names(self) -> None:
         declared = {name: loc for name, loc in self.model.signal_names().items()
