@@ -16,6 +16,7 @@ from dynco.dsl.source import DyncoError, SourceLoc
 
 MAX_ITERATIONS = 60
 TOLERANCE = 1e-10
+ROUNDING = 1e-14
 """Largest residual, relative to the size of the terms of f, that counts as zero."""
 
 
@@ -163,7 +164,12 @@ def _ignorable(slopes: list[np.ndarray], scale: np.ndarray) -> list[int]:
     depends = np.zeros((len(scale), len(scale)), dtype=bool)
     for slope in slopes:
         weighted = np.abs(slope) * scale[None, :]
-        depends |= ~(weighted <= _NEGLIGIBLE * weighted.sum(axis=1)[:, None])  # NaN depends
+        # negligible within its row, or rounding noise of the whole Jacobian (a row that
+        # is all noise: the upright bicycle's wheel speed, which its wheel angles move
+        # by 1e-15 through the frames they turn)
+        floor = ROUNDING * float(np.nanmax(weighted, initial=0.0))
+        depends |= ~(weighted <= np.maximum(_NEGLIGIBLE * weighted.sum(axis=1)[:, None],
+                                            floor))  # NaN depends
     dependents = {j: {int(i) for i in np.flatnonzero(depends[:, j])} for j in range(len(scale))}
     ignorable: set[int] = set()
     grown = True
@@ -269,13 +275,22 @@ def _iterate(loop: ClosedLoop, states: list, f, jac, x: np.ndarray, nominal: np.
                         point_name)
         scale = np.maximum(nominal, np.abs(x))
         row_scale = np.abs(slope) @ scale + np.finfo(float).tiny
-        worst = float(np.max(np.abs(value) / row_scale)) if len(x) else 0.0
+        worst = float(np.max(np.where(_rounding(value, slope, scale), 0.0,
+                                      np.abs(value) / row_scale))) if len(x) else 0.0
         if worst <= TOLERANCE:
             return x.tolist(), iteration, worst
         step = scale * np.linalg.lstsq(slope * scale / row_scale[:, None],
                                        -value / row_scale, rcond=None)[0]
         previous, x = x, _damped(f, x, step, row_scale)
     _no_equilibrium(loop, states, x, np.array(f(x), dtype=float), point_name)
+
+
+def _rounding(value: np.ndarray, slope: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Rows at rounding noise of the model's magnitude: a rate that no state moves at the
+    point (a rolling bicycle's wheel speed upright: slope row zero) keeps the 1e-17 of its
+    cancelling terms, which no Newton step can lower."""
+    magnitude = max(1.0, float(np.abs(slope).max(initial=0.0)) * float(scale.max(initial=1.0)))
+    return np.abs(value) <= ROUNDING * magnitude
 
 
 def _damped(f, x: np.ndarray, step: np.ndarray, row_scale: np.ndarray) -> np.ndarray:

@@ -275,7 +275,13 @@ def _eigen_test(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Sym
         if moving:
             moved = dataclasses.replace(loop, values=values)
             states = find_equilibrium(moved, equilibrium.name, equilibrium.time).states
-        matrix = evaluate({**dict(zip(loop.states, states)), **values, TIME: equilibrium.time})
+        try:
+            matrix = evaluate({**dict(zip(loop.states, states)), **values,
+                               TIME: equilibrium.time})
+        except (RuntimeError, np.linalg.LinAlgError):  # a singular block there: no linearisation
+            return False
+        kept = [i for i in range(len(states)) if i not in equilibrium.drifting]
+        matrix = matrix[np.ix_(kept, kept)]  # a steady motion: the states at rest, as linearised
         return bool(np.all(np.isfinite(matrix)) and np.max(np.linalg.eigvals(matrix).real) < 0)
     return stable
 

@@ -26,6 +26,7 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatEquation, FlatModel, FlatVariable
 from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
+from dynco.compiler.ir.system import derivative_symbol
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
@@ -34,6 +35,7 @@ from dynco.features.multibody.vectors import ZERO, add, cross, dot, scale
 NEWTON_TOLERANCE = 1e-10
 RANK_TOLERANCE = 1e-9
 LAMBDA = "dy_mb.lambda."
+SPEED = "dy_mb.dependent."
 
 
 @dataclass
@@ -66,20 +68,41 @@ def apply_constraints(flat: FlatModel, builder: Any, values: dict[sympy.Symbol, 
     variables = {**flat.variables, **builder.variables}
     for name in system.dependent:
         state = flat.states[name]
-        variables[name] = FlatVariable(name, None, state.unit, state.doc, state.loc,
+        # a dependent speed is the solution of the dependent-speed system below
+        expr = derivative_symbol(SPEED + name) if name in system.speeds else None
+        variables[name] = FlatVariable(name, expr, state.unit, state.doc, state.loc,
                                        start=state.start)
     removed = {der(symbol(n)) for n in dependent}
     equations = [eq for eq in flat.equations if eq.lhs not in removed]
     equations += [FlatEquation(ZERO, row.residual, f"0 = {row.label}", row.constraint.loc)
                   for row in positions]
-    speeds = [symbol(s) for s in builder.speeds]
-    equations += [FlatEquation(ZERO, sympy.Add(row.free, *(c * speeds[p] for p, c in
-                                                           row.coefficients.items())),
-                               f"0 = {row.label}", row.constraint.loc) for row in velocities]
     mass = [s for s in flat.linear_systems if s.states == builder.speeds]
     others = [s for s in flat.linear_systems if s.states != builder.speeds]
     return dataclasses.replace(flat, states=states, variables=variables, equations=equations,
-                               linear_systems=others + [_augmented(mass[0], velocities, system)])
+                               linear_systems=others + [
+                                   _dependent_speeds(velocities, builder.speeds, system),
+                                   _augmented(mass[0], velocities, system)])
+
+
+def _dependent_speeds(rows: list[VelocityRow], speeds: list[str], system: mb.MultibodyIR
+                      ) -> LinearSystem:
+    """A_d z_d = -(A_i z_i + b), solved by LU with pivoting in C (a symbolic solve would
+    pivot on entries that vanish at some configurations, the upright bicycle's)."""
+    columns = {speeds.index(n): j for j, n in
+               enumerate(n for n in system.dependent if n in system.speeds)}
+    matrix: dict[tuple[int, int], sympy.Expr] = {}
+    rhs = []
+    for i, row in enumerate(rows):
+        known = [row.free]
+        for p, coefficient in row.coefficients.items():
+            if p in columns:
+                matrix[i, columns[p]] = coefficient
+            else:
+                known.append(coefficient * symbol(speeds[p]))
+        rhs.append(-sympy.Add(*known))
+    names = [SPEED + n for n in system.dependent if n in system.speeds]
+    return LinearSystem(names, matrix, rhs, LU, "the dependent speeds A_d z_d = -(A_i z_i + b)",
+                        system.loc)
 
 
 def _augmented(mass: LinearSystem, rows: list[VelocityRow], system: mb.MultibodyIR
@@ -169,8 +192,16 @@ class _Rows:
             velocities.append(VelocityRow(f"{c.name}.v{mb.AXES[axis]}", c, coefficients, ZERO,
                                           dot(direction, accel)))
         if c.height:
-            positions.append(PositionRow(f"{c.name}.height", c,
-                                         b.position(frame)[2] + dot(up, contact)))
+            height = b.position(frame)[2] + dot(up, contact)
+            positions.append(PositionRow(f"{c.name}.height", c, self.expanded(height)))
+
+    def expanded(self, expr: sympy.Expr) -> sympy.Expr:
+        """`expr` in the coordinates: the loop solving a position constraint must see the
+        dependent coordinates in it, not the named values defined from them."""
+        defined = {symbol(n): v.expr for n, v in self.b.variables.items()}
+        while expr.free_symbols & defined.keys():
+            expr = expr.xreplace(defined)
+        return expr
 
     def require_steady(self, c: mb.Constraint, frame: str) -> None:
         """The rows assume geometry without explicit time (b = 0)."""
