@@ -138,3 +138,32 @@ class Multibody:
             name, frame, quantity, self._axis(axis, loc), self._vector(point, loc, "point"),
             resolved_in, unit, doc, loc)
         return symbol(name)
+
+    def constraint(self, name: str, position: Value | None = None,
+                   velocity: Value | None = None, rolling: str | None = None,
+                   radius: Value = 0, tyre_radius: Value = 0, axle: str = "y",
+                   height: bool = False) -> None:
+        """One of: `position` f(q, t) = 0; `velocity` g(q, z, t) = 0, linear in the speeds;
+        `rolling` a wheel body on the ground z = 0 (docs/multibody.md)."""
+        loc = _user_line()
+        given = {k: v for k, v in (("position", position), ("velocity", velocity),
+                                   ("rolling", rolling)) if v is not None}
+        if len(given) != 1:
+            raise DyncoError(f"constraint {name} needs exactly one of position=, velocity=, "
+                             "rolling=", loc)
+        kind, value = next(iter(given.items()))
+        constraint = mb.Constraint(name, kind, loc)
+        if kind == "rolling":
+            constraint.body = str(value)
+            constraint.radius = self._expr(radius, loc)
+            constraint.tyre_radius = self._expr(tyre_radius, loc)
+            constraint.axle = self._axis(axle, loc)
+            constraint.height = height
+        else:
+            constraint.expr = self._expr(value, loc)
+        self._system.constraints[name] = constraint
+
+    def dependent(self, *names: sympy.Symbol | str) -> None:
+        """The coordinates and speeds the constraints determine."""
+        self._system.dependent = [_name(n) for n in names]
+        self._system.dependent_loc = _user_line()

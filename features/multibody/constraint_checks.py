@@ -70,6 +70,11 @@ def _check_rolling(model: ir.ModelIR, system: mb.MultibodyIR, c: mb.Constraint) 
                          f"({body.frame!r})", c.loc,
                          "a wheel needs a frame whose origin is the wheel centre and whose "
                          "axle is one of its axes")
+    if any(e != 0 for e in body.cg):
+        raise DyncoError(f"rolling constraint {c.name}: the wheel {c.body} has its cg off the "
+                         f"origin of its frame {body.frame}", c.loc,
+                         "the rolling joint needs the wheel's own frame, its origin at the "
+                         "wheel centre (and cg), its axle along `axle:`")
     for value, label in ((c.radius, "radius"), (c.tyre_radius, "tyre_radius")):
         for name in sorted(names_in(value) - set(model.parameters)):
             raise DyncoError(f"the {label} of rolling constraint {c.name} uses {name!r}",

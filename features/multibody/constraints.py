@@ -222,15 +222,15 @@ class _Partial:
 
     def __init__(self, builder: Any, values: dict[sympy.Symbol, float],
                  kept: list[sympy.Symbol]) -> None:
-        self.defined = {symbol(n): v.expr for n, v in builder.variables.items()}
+        self.variables = builder.variables  # grows while the checks define positions
         self.known: dict[sympy.Symbol, sympy.Expr] = {
             k: sympy.Float(v) for k, v in values.items() if k not in kept}
         self.known[TIME] = ZERO
 
     def __call__(self, expr: sympy.Expr) -> sympy.Expr:
         for sym in expr.free_symbols:
-            if sym in self.defined and sym not in self.known:
-                self.known[sym] = self(self.defined[sym])
+            if sym.name in self.variables and sym not in self.known:
+                self.known[sym] = self(self.variables[sym.name].expr)
         return expr.xreplace(self.known)
 
 
@@ -278,10 +278,15 @@ def _solve_positions(rows: list[PositionRow], unknowns: list[sympy.Symbol], part
         if np.max(np.abs(value)) < NEWTON_TOLERANCE:
             return x
         slope = np.asarray(j(*x), dtype=float)
-        if np.linalg.matrix_rank(slope, RANK_TOLERANCE * max(1, np.abs(slope).max())) < len(rows):
-            _raise_dependent_rows(slope, [r.label for r in rows], rows[0].constraint.loc,
-                                  f"with respect to the dependent coordinates "
-                                  f"{', '.join(map(str, unknowns))}")
+        tol = RANK_TOLERANCE * max(1, np.abs(slope).max())
+        rank = np.linalg.matrix_rank(slope, tol)
+        if rank < len(rows):
+            consistent = np.linalg.matrix_rank(np.column_stack([slope, value]), tol) == rank
+            _raise_dependent_rows(slope, [r.label for r in rows],
+                                  [r.constraint.loc for r in rows],
+                                  "with respect to the dependent coordinates "
+                                  f"{', '.join(map(str, unknowns))}",
+                                  "redundant" if consistent else "inconsistent")
         x = x - np.linalg.solve(slope, value)
     worst = [r.label for r, v in zip(rows, np.asarray(f(*x), dtype=float))
              if abs(v) > NEWTON_TOLERANCE]
@@ -298,14 +303,15 @@ def _start(system: mb.MultibodyIR, unknown: sympy.Symbol) -> float:
 def _check_rank(matrix: np.ndarray, free: np.ndarray, rows: list[VelocityRow],
                 speeds: list[str], system: mb.MultibodyIR) -> None:
     labels = [r.label for r in rows]
-    loc = rows[0].constraint.loc if rows else system.loc
+    locs = [r.constraint.loc for r in rows]
+    loc = locs[0] if rows else system.loc
     scale_ = max(1.0, np.abs(matrix).max()) if matrix.size else 1.0
     tol = RANK_TOLERANCE * scale_
     rank = np.linalg.matrix_rank(matrix, tol) if matrix.size else 0
     if rank < len(rows):
         augmented = np.column_stack([matrix, free])
         consistent = np.linalg.matrix_rank(augmented, tol) == rank
-        _raise_dependent_rows(matrix, labels, loc, "in the speeds",
+        _raise_dependent_rows(matrix, labels, locs, "in the speeds",
                               "redundant" if consistent else "inconsistent")
     columns = [speeds.index(n) for n in system.dependent if n in system.speeds]
     if np.linalg.matrix_rank(matrix[:, columns], tol) < len(rows):
@@ -316,14 +322,15 @@ def _check_rank(matrix: np.ndarray, free: np.ndarray, rows: list[VelocityRow],
                          "are independent (Kane's choice of independent speeds)")
 
 
-def _raise_dependent_rows(matrix: np.ndarray, labels: list[str], loc: SourceLoc, where: str,
-                          kind: str = "redundant") -> None:
-    """Name the rows that a combination of the others reproduces."""
+def _raise_dependent_rows(matrix: np.ndarray, labels: list[str], locs: list[SourceLoc],
+                          where: str, kind: str) -> None:
+    """Name the rows that a combination of the others reproduces (located at the first)."""
     tol = RANK_TOLERANCE * max(1.0, np.abs(matrix).max())
     rank = np.linalg.matrix_rank(matrix, tol)
-    involved = [label for i, label in enumerate(labels)
+    involved = [i for i in range(len(labels))
                 if np.linalg.matrix_rank(np.delete(matrix, i, axis=0), tol) == rank]
-    raise DyncoError(f"the constraints {', '.join(involved)} are {kind}: their rows "
-                     f"{where} are linearly dependent at the start", loc,
+    raise DyncoError(f"the constraints {', '.join(labels[i] for i in involved)} are {kind}: "
+                     f"their rows {where} are linearly dependent at the start",
+                     locs[involved[0]],
                      "remove one of them" if kind == "redundant" else
                      "they contradict each other; remove or correct one")

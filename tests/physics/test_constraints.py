@@ -25,7 +25,9 @@ def reduced_lagrange(bodies, closure, dependent, gravity, torque=lambda q, u, d:
     coords = [q1, *dependent]
     jd = sympy.Matrix(closure).jacobian(dependent)
     slope = -jd.inv() * sympy.Matrix(closure).diff(q1)
-    total = lambda e: sympy.diff(e, q1) + sum(sympy.diff(e, d) * s for d, s in zip(dependent, slope))  # noqa: E731
+
+    def total(e):
+        return sympy.diff(e, q1) + sum(sympy.diff(e, d) * s for d, s in zip(dependent, slope))
     mass = sum(m * (total(x) ** 2 + total(y) ** 2) + i * total(a) ** 2 for m, i, x, y, a in bodies)
     potential = sum(m * gravity * y for m, _, _, y, _ in bodies)
     f_mass, f_dmass, f_dpot = (sympy.lambdify(coords, e) for e in
@@ -90,3 +92,40 @@ def test_slider_crank_matches_reduced_lagrange():
     assert np.abs(res.u1 - reference[1]).max() < 1e-6 * np.ptp(reference[1])
     assert res.q1[-1] > 2 * np.pi  # full turns, through both dead centres
     assert np.abs(res.s - (r * np.cos(res.q1) + l * np.cos(res.q1 + res.q2))).max() < 1e-9
+
+
+def test_disc_rolls_down_a_slope_at_two_thirds_of_g_sin_slope():
+    res = simulate(EXAMPLES / "linkages" / "rolling_disc.yaml", rtol=1e-10, atol=1e-12)
+    reference = 9.81 * np.sin(0.2) * res.time ** 2 / 3  # a = g sin / (1 + I / (m R^2))
+    assert np.abs(res.x - reference).max() < 1e-8 * reference.max()
+    assert np.abs(res.uspin * 0.3 - res.ux).max() < 1e-9  # rolls, no slip
+
+
+LEANING_DISC_MEASURES = """
+  measures:
+    vx: {frame: disc, velocity: x}
+    vy: {frame: disc, velocity: y}
+    vz: {frame: disc, velocity: z}
+    wx: {frame: disc, angular_velocity: x, in: disc}
+    wy: {frame: disc, angular_velocity: y, in: disc}
+    wz: {frame: disc, angular_velocity: z, in: disc}
+    h: {frame: disc, position: z}
+  constraints:"""
+
+
+def test_leaning_rolling_disc_conserves_energy(write_model):
+    text = (EXAMPLES / "linkages" / "rolling_disc.yaml").read_text()
+    text = text.replace("slope: {value: 0.2", "slope: {value: 0.0").replace(
+        "    phi: {unit: rad}", "    phi: {unit: rad, start: 0.3}").replace(
+        "    uspin: {rate_of: spin}", "    uspin: {rate_of: spin, start: 12}").replace(
+        "    upsi: {rate_of: psi}", "    upsi: {rate_of: psi, start: 1}").replace(
+        "\n  constraints:", LEANING_DISC_MEASURES)
+    res = simulate(write_model(text), stop_time=3.0, rtol=1e-10, atol=1e-12)
+    m, radius, g = 2.0, 0.3, 9.81
+    inertia = np.array([m * radius ** 2 / 4, m * radius ** 2 / 2, m * radius ** 2 / 4])
+    energy = (0.5 * m * (res.vx ** 2 + res.vy ** 2 + res.vz ** 2)
+              + 0.5 * (inertia[0] * res.wx ** 2 + inertia[1] * res.wy ** 2
+                       + inertia[2] * res.wz ** 2) + m * g * res.h)
+    assert np.ptp(res.phi) > 0.01  # it wobbles
+    assert np.ptp(energy) < 1e-7 * np.abs(energy).max()
+    assert np.abs(res.h - radius * np.cos(res.phi)).max() < 1e-12  # touching the ground
