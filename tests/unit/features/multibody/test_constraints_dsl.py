@@ -1,7 +1,6 @@
 """The Python DSL's constraints build the same system as the YAML four-bar."""
 from __future__ import annotations
 
-
 from dynco.compiler.pipeline import run
 from dynco.dsl import Model
 from tests.conftest import EXAMPLES
