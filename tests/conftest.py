@@ -41,6 +41,13 @@ def assert_check_fails_located(path: Path, line: int, fragment: str, capsys) -> 
     assert "Traceback" not in err
 
 
+def assert_check_fails_at(path: Path, line_start: str, fragment: str, capsys) -> None:
+    """The same, at the first line of the file that starts with `line_start`."""
+    line = next(i for i, t in enumerate(path.read_text().splitlines(), 1)
+                if t.startswith(line_start))
+    assert_check_fails_located(path, line, fragment, capsys)
+
+
 @pytest.fixture
 def analyze_json(capsys):
     """Run `dynco analyze MODEL ARGS... --json` in-process and return the parsed report."""

@@ -1,10 +1,12 @@
 """The `multibody:` section of a model file -> MultibodyIR (see docs/multibody.md)."""
 from __future__ import annotations
 
+from typing import Iterator
+
 import sympy
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dynco.dsl.source import DyncoError
+from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.yaml.nodes import NodeReader
 from dynco.features.multibody import ir as mb
 
@@ -177,12 +179,18 @@ class _Section:
         return mb.SpringDamper((bodies[0], bodies[1]), (points[0], points[1]), law["stiffness"],
                                law["damping"], law["length"], loc)
 
+    def kinded(self, node: Node, item: str, allowed: tuple[str, ...], kinds: tuple[str, ...]
+               ) -> Iterator[tuple[str, str, dict[str, Node], SourceLoc, list[str]]]:
+        """(name, what, fields, location, the kinds given) of each entry of a section whose
+        entries are each of one kind (a measure's quantity, a constraint's kind)."""
+        for name, key_node, value in self.r.entries(node, f"{item}s"):
+            what = f"{item} {name}"
+            fields = {k: v for k, _, v in self.r.entries(value, what, allowed)}
+            yield name, what, fields, self.r.loc(key_node), [k for k in kinds if k in fields]
+
     def measures(self, system: mb.MultibodyIR, node: Node) -> None:
-        for name, key_node, value in self.r.entries(node, "measures"):
-            what = f"measure {name}"
-            fields = {k: v for k, _, v in self.r.entries(value, what, MEASURE_KEYS)}
-            loc = self.r.loc(key_node)
-            kinds = [k for k in mb.MEASURE_QUANTITIES if k in fields]
+        for name, what, fields, loc, kinds in self.kinded(node, "measure", MEASURE_KEYS,
+                                                          mb.MEASURE_QUANTITIES):
             if "frame" not in fields or len(kinds) != 1:
                 raise DyncoError(f"{what} needs `frame:` and one of "
                                  f"{', '.join(mb.MEASURE_QUANTITIES)} (an axis)", loc,
@@ -195,11 +203,8 @@ class _Section:
                 self.r.unit(fields, name), self.r.doc(fields, name), loc)
 
     def constraints(self, system: mb.MultibodyIR, node: Node) -> None:
-        for name, key_node, value in self.r.entries(node, "constraints"):
-            what = f"constraint {name}"
-            fields = {k: v for k, _, v in self.r.entries(value, what, CONSTRAINT_KEYS)}
-            loc = self.r.loc(key_node)
-            kinds = [k for k in mb.CONSTRAINT_KINDS if k in fields]
+        for name, what, fields, loc, kinds in self.kinded(node, "constraint", CONSTRAINT_KEYS,
+                                                          mb.CONSTRAINT_KINDS):
             if len(kinds) != 1:
                 raise DyncoError(f"{what} needs exactly one of "
                                  f"{', '.join(mb.CONSTRAINT_KINDS)}", loc,

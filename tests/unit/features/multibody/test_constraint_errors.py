@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from dynco.compiler.cli import main
-from tests.conftest import EXAMPLES, assert_check_fails_located
+from tests.conftest import EXAMPLES, assert_check_fails_at
 
 FOUR_BAR = (EXAMPLES / "linkages" / "four_bar.yaml").read_text()
 DISC = (EXAMPLES / "linkages" / "rolling_disc.yaml").read_text()
@@ -71,10 +71,7 @@ CASES = [
 
 @pytest.mark.parametrize("case,text,line_text,fragment", CASES, ids=[c[0] for c in CASES])
 def test_bad_constraints_are_located(case, text, line_text, fragment, write_model, capsys):
-    path = write_model(text)
-    line = next(i for i, t in enumerate(path.read_text().splitlines(), 1)
-                if t.startswith(line_text))
-    assert_check_fails_located(path, line, fragment, capsys)
+    assert_check_fails_at(write_model(text), line_text, fragment, capsys)
 
 
 @pytest.mark.parametrize("text", [FOUR_BAR, DISC, SLED], ids=["four_bar", "disc", "sled"])

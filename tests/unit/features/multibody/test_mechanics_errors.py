@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from dynco.compiler.cli import main
-from tests.conftest import assert_check_fails_located
+from tests.conftest import assert_check_fails_at
 
 PENDULUM = """
 model: Pendulum
@@ -70,10 +70,7 @@ CASES = [
 
 @pytest.mark.parametrize("case,text,line_text,fragment", CASES, ids=[c[0] for c in CASES])
 def test_bad_multibody_input_is_located(case, text, line_text, fragment, write_model, capsys):
-    path = write_model(text)
-    line = next(i for i, t in enumerate(path.read_text().splitlines(), 1)
-                if t.startswith(line_text))
-    assert_check_fails_located(path, line, fragment, capsys)
+    assert_check_fails_at(write_model(text), line_text, fragment, capsys)
 
 
 def test_good_pendulum_checks(write_model, capsys):
