@@ -1,9 +1,12 @@
 """dynco.compiler: ModelIR -> symbolic -> C, build, CLI. `simulate`, `build_model`, `sweep`
-(compiler/sweeps.py) and `analyze` (compiler/analysis/api.py) are the API."""
+(compiler/sweeps.py), `analyze` (compiler/analysis/api.py) and `lyapunov_exponents`
+(compiler/analysis/lyapunov_exponents.py) are the API."""
 from importlib import import_module
 
-__all__ = ["simulate", "build_model", "SimulationResult", "SimulationFailed", "sweep", "analyze"]
-_MODULE = {"sweep": "dynco.compiler.sweeps", "analyze": "dynco.compiler.analysis.api"}
+__all__ = ["simulate", "build_model", "SimulationResult", "SimulationFailed", "sweep", "analyze",
+           "lyapunov_exponents"]
+_MODULE = {"sweep": "dynco.compiler.sweeps", "analyze": "dynco.compiler.analysis.api",
+           "lyapunov_exponents": "dynco.compiler.analysis.lyapunov_exponents"}
 """Where a name of the API lives, when not in dynco.compiler.api."""
 
 

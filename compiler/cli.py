@@ -108,6 +108,16 @@ def _parser() -> argparse.ArgumentParser:
                          "(repeatable): Bode diagram, step response or pole map")
     analyze.add_argument("--hz", action="store_true",
                          help="with --plot bode: frequency in Hz (default rad/s)")
+    analyze.add_argument("--lyapunov-exponents", action="store_true",
+                         help="the flow's Lyapunov exponents from its variational equations, "
+                         "by Householder QR (docs/analysis.md)")
+    analyze.add_argument("--duration", type=decimal_number, default=1000.0, metavar="T",
+                         help="with --lyapunov-exponents: the averaging time (default 1000)")
+    analyze.add_argument("--reorthonormalise-every", type=decimal_number, default=1.0,
+                         metavar="DT", help="with --lyapunov-exponents: the interval of "
+                         "each tangent map (default 1)")
+    analyze.add_argument("--transient", type=decimal_number, default=0.0, metavar="T0",
+                         help="with --lyapunov-exponents: the time run first and discarded")
     analyze.set_defaults(run=_analyze)
     sweep = _sweep_parser(sub)
     for command in (build, sim):
@@ -261,6 +271,8 @@ def _simulate(args) -> int:
 
 def _analyze(args) -> int:
     import json
+    if args.lyapunov_exponents:
+        return _lyapunov_exponents(args)
 
     from dynco.compiler.analysis.api import analyze
     kinds = [kind for kind, _ in args.plot]
@@ -281,6 +293,19 @@ def _analyze(args) -> int:
         plot_linearisation(report.linearisation, kind, Path(file), hz=args.hz)
         _progress(f"wrote {file}")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
+
+
+def _lyapunov_exponents(args) -> int:
+    import json
+
+    from dynco.compiler.analysis.lyapunov_exponents import lyapunov_exponents
+    result = lyapunov_exponents(args.model, duration=args.duration,
+                                interval=args.reorthonormalise_every, transient=args.transient,
+                                params=dict(_param(text) for text in args.param),
+                                progress=_progress)
+    print(json.dumps(result.to_json(), indent=2) if args.json else result.to_text(), end="",
+          flush=True)
+    return 0
 
 
 def _plot_needs_linearising(args) -> bool:

@@ -14,6 +14,7 @@ from dynco.compiler.ir.system import OdeSystem
 from dynco.compiler.phases.derive import derive
 from dynco.compiler.phases.flatten import flatten
 from dynco.compiler.phases.structure import analyse_structure
+from dynco.compiler.phases.tangent_linear import tangent_linear
 from dynco.compiler.phases.units import check_units
 from dynco.compiler.progress import Progress, heartbeat
 from dynco.compiler.size_limit import check_derivation_time, derivation_seconds, model_size
@@ -42,8 +43,10 @@ def read(source: ModelSource, timings: Timings | None = None) -> ModelIR:
 
 def run(source: ModelSource, through: Literal["structure", "derive"] = "derive",
         target: Callable[[DerivedModel], object] | None = None,
-        progress: Progress | None = None, timings: Timings | None = None) -> Products:
+        progress: Progress | None = None, timings: Timings | None = None,
+        variational: bool = False) -> Products:
     """Validate, flatten, check units, derive the equations of motion, solve the structure,
+    (with `variational`) append the tangent map's equations Phi' = J Phi,
     then (through="derive") derive the code blocks and hand them to `target`. A long
     derivation reports through `progress`: its size first, then every few seconds; each
     phase's time goes into `timings`."""
@@ -54,6 +57,8 @@ def run(source: ModelSource, through: Literal["structure", "derive"] = "derive",
         flat = stage(timings, "multibody", equations_of_motion, flat)
         flat = stage(timings, "events", locate_events, flat)
         system = stage(timings, "structure", analyse_structure, flat)
+        if variational:
+            system = stage(timings, "tangent linear", tangent_linear, system)
     if through == "structure":
         return Products(model, flat, system)
     check_derivation_time(system, model.loc)
