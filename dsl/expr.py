@@ -153,20 +153,22 @@ def derivatives_in(expr: sympy.Basic) -> set[str]:
     return {call.args[0].name for call in expr.atoms(der)}
 
 
-def parse_expression(text: str, loc: SourceLoc, numeric: bool = False) -> sympy.Basic:
+def parse_expression(text: str, loc: SourceLoc, numeric: bool = False,
+                     builder: Callable[..., "_Builder"] | None = None) -> sympy.Basic:
     """Parse a number-valued expression (sympy.Expr) or, unless `numeric`, a condition (a
-    sympy Boolean)."""
+    sympy Boolean); `builder` makes the tree's builder (dsl/shapes.py: matrix values)."""
     source = _Source.of(text, loc)
     tokens = _lex(source)
     for tok in tokens:
         if tok.string == "=":
             _fail(source.at(tok.start[1]), "'=' is not allowed in an expression",
                   "'==' compares two values; equations are written lhs = rhs under equations:")
-    return _parse_tokens(source, tokens, numeric)
+    return _parse_tokens(source, tokens, numeric, builder)
 
 
-def parse_equation(text: str, loc: SourceLoc) -> tuple[sympy.Expr, sympy.Expr]:
-    """Parse `lhs = rhs` into its two number-valued sides."""
+def parse_equation(text: str, loc: SourceLoc, builder: Callable[..., "_Builder"] | None = None
+                   ) -> tuple[sympy.Expr, sympy.Expr]:
+    """Parse `lhs = rhs` into its two number-valued sides (`builder`: parse_expression's)."""
     source = _Source.of(text, loc)
     tokens = _lex(source)
     equals = [i for i, tok in enumerate(tokens) if tok.string == "="]
@@ -181,8 +183,8 @@ def parse_equation(text: str, loc: SourceLoc) -> tuple[sympy.Expr, sympy.Expr]:
         _fail(where, "the equation has no left-hand side", hint)
     if split == len(tokens) - 1:
         _fail(where, "the equation has no right-hand side", hint)
-    return (_parse_tokens(source, tokens[:split], numeric=True),
-            _parse_tokens(source, tokens[split + 1:], numeric=True))
+    return (_parse_tokens(source, tokens[:split], True, builder),
+            _parse_tokens(source, tokens[split + 1:], True, builder))
 
 
 def evaluate_constant(value: object, loc: SourceLoc) -> float:
@@ -345,7 +347,8 @@ def _check_operator_token(where: SourceLoc, text: str, depth: int) -> None:
     _fail(where, message, hint)
 
 
-def _parse_tokens(source: _Source, tokens: list[tokenize.TokenInfo], numeric: bool) -> sympy.Basic:
+def _parse_tokens(source: _Source, tokens: list[tokenize.TokenInfo], numeric: bool,
+                  make_builder: Callable[..., "_Builder"] | None = None) -> sympy.Basic:
     code, origin = _python_code(source, tokens)
     try:
         with warnings.catch_warnings():  # under -W error a parser warning must not escape
@@ -357,7 +360,7 @@ def _parse_tokens(source: _Source, tokens: list[tokenize.TokenInfo], numeric: bo
     except (MemoryError, RecursionError, ValueError):
         _fail(source.at(origin[0]), "the expression is too long or too deeply nested to parse",
               "split it with intermediate variables")
-    builder = _Builder(source, code, origin)
+    builder = (make_builder or _Builder)(source, code, origin)
     result = builder.number(tree.body, 0) if numeric else builder.value(tree.body, 0)
     # Each node checks only what sympy's evaluation put at its top; this catches the rest,
     # such as the zoo inside 2/0^x = 2*zoo**x.

@@ -15,6 +15,8 @@ from dynco.dsl.yaml.analysis import read_lyapunov_section, read_operating_points
 from dynco.features.blocks.reader import read_blocks
 from dynco.dsl.yaml.embedded import read_embedded_section
 from dynco.dsl.yaml.nodes import NodeReader, node_loc
+from dynco.dsl.yaml.shapes import read_matrix_value, read_shape
+from dynco.dsl.shapes import Shape, parse_scalar, parse_shaped_equation
 from dynco.dsl.yaml_guard import compose_file
 from dynco.features.events.reader import read_discrete_variables, read_events
 from dynco.features.multibody.reader import read_multibody_section
@@ -25,10 +27,12 @@ TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
                   "lyapunov", "operating_points", "discrete", "blocks", "discrete_variables",
                   "events", "ports")
-PARAMETER_KEYS = ("value", "unit", "doc")
+PARAMETER_KEYS = ("value", "unit", "doc", "shape")
 INPUT_KEYS = ("value", "unit", "doc")
-STATE_KEYS = ("start", "unit", "doc", "nominal")
-VARIABLE_KEYS = ("expr", "unit", "doc", "start")
+STATE_KEYS = ("start", "unit", "doc", "nominal", "shape", "symmetric")
+VARIABLE_KEYS = ("expr", "unit", "doc", "start", "shape")
+DECLARATIONS_FIRST = ("parameters", "inputs", "states", "variables")
+"""Read before the other sections, so that every expression knows the shaped names."""
 OUTPUT_KEYS = ("expr", "unit")
 COMPONENT_KEYS = ("model", "parameters", "start", "doc")
 CONNECT_KEYS = ("from", "to")
@@ -94,6 +98,8 @@ class _Model(NodeReader):
         self.path = path
         self.stack = stack
         self.resolutions: tuple[Resolution, ...] = ()
+        self.shapes: dict[str, Shape] = {}
+        """The vector and matrix names declared so far (dsl/shapes.py)."""
 
     # -- sections -----------------------------------------------------------
     def build(self, root: MappingNode) -> ir.ModelIR:
@@ -104,7 +110,8 @@ class _Model(NodeReader):
                              self.loc(root), "start the file with `model: MyModel`")
         name = self.text(sections["model"][1], "the model name")
         model = ir.ModelIR(name=name, loc=self.loc(sections["model"][1]))
-        for key, (_, node) in sections.items():
+        order = sorted(sections, key=lambda key: key not in DECLARATIONS_FIRST)
+        for key, (_, node) in ((key, sections[key]) for key in order):
             if key != "model":
                 getattr(self, f"read_{key}")(model, node)
         files = [str(p) for p in self.stack[-1:]]
@@ -118,9 +125,35 @@ class _Model(NodeReader):
     def read_doc(self, model: ir.ModelIR, node: Node) -> None:
         model.doc = self.text(node, "doc")
 
+    def expression(self, node: Node, what: str, numeric: bool = False):
+        if not self.shapes:
+            return super().expression(node, what, numeric)
+        return parse_scalar(self.text(node, what), self.loc(node), self.shapes, numeric)
+
+    def shaped(self, model: ir.ModelIR, name: str, key_node: Node, fields: dict[str, Node],
+               value_key: str, what: str) -> tuple[Shape, sympy.ImmutableMatrix]:
+        """A shaped declaration's shape and value, its elements' names checked free."""
+        shape = read_shape(self, fields, name)
+        value = read_matrix_value(self, fields.get(value_key), shape, self.shapes,
+                                  f"{value_key} of {what} {name}")
+        declared = {**model.parameters, **model.states, **model.variables, **self.shapes}
+        for _, _, element in shape.elements(name):
+            if element in declared:
+                raise DyncoError(f"{name!r} has the element {element!r}, which is declared "
+                                 "too", self.loc(key_node), "rename one of them")
+        self.shapes[name] = shape
+        return shape, value
+
     def read_parameters(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "parameters"):
             fields, loc = self.fields(value, f"parameter {name}", PARAMETER_KEYS, "value")
+            if "shape" in fields:
+                shape, values = self.shaped(model, name, key_node, fields, "value", "parameter")
+                for i, j, element in shape.elements(name):
+                    model.parameters[element] = ir.Parameter(
+                        element, values[i, j], self.unit(fields, name), self.doc(fields, name),
+                        self.loc(key_node))
+                continue
             if "value" not in fields:
                 raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
                                  "write `value: <number>`")
@@ -138,6 +171,16 @@ class _Model(NodeReader):
     def read_states(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "states"):
             fields, _ = self.fields(value, f"state {name}", STATE_KEYS, "start")
+            if "shape" in fields:
+                shape, starts = self.shaped(model, name, key_node, fields, "start", "state")
+                for i, j, element in shape.elements(name):
+                    model.states[element] = ir.State(
+                        element, starts[i, j], self.unit(fields, name), self.doc(fields, name),
+                        self.loc(key_node), self.nominal(fields, name))
+                continue
+            if "symmetric" in fields:
+                raise DyncoError(f"state {name!r} is symmetric but has no shape",
+                                 self.loc(fields["symmetric"]), "add `shape: [n, n]`")
             start = self.value_expr(fields, "start", f"state {name}")
             model.states[name] = ir.State(
                 name, sympy.Integer(0) if start is None else start,
@@ -147,10 +190,24 @@ class _Model(NodeReader):
     def read_variables(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "variables"):
             fields, _ = self.fields(value, f"variable {name}", VARIABLE_KEYS, "expr")
+            if "shape" in fields:
+                self.read_shaped_variable(model, name, key_node, fields)
+                continue
             expr = self.expression(fields["expr"], f"variable {name}") if "expr" in fields else None
             model.variables[name] = ir.Variable(
                 name, expr, self.unit(fields, name), self.doc(fields, name), self.loc(key_node),
                 self.value_expr(fields, "start", f"variable {name}"))
+
+    def read_shaped_variable(self, model: ir.ModelIR, name: str, key_node: Node,
+                             fields: dict[str, Node]) -> None:
+        if "expr" not in fields or "start" in fields:
+            raise DyncoError(f"the shaped variable {name!r} needs `expr:` (and no `start:`)",
+                             self.loc(key_node), "define it, e.g. expr: diag(0, g^2)")
+        shape, values = self.shaped(model, name, key_node, fields, "expr", "variable")
+        for i, j, element in shape.elements(name):
+            model.variables[element] = ir.Variable(
+                element, values[i, j], self.unit(fields, name), self.doc(fields, name),
+                self.loc(key_node))
 
     def read_outputs(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "outputs"):
@@ -167,6 +224,11 @@ class _Model(NodeReader):
             raise DyncoError("equations must be a list (- lhs = rhs)", self.loc(node))
         for item in node.value:
             text = self.text(item, "an equation")
+            if self.shapes:
+                for lhs, rhs, element in parse_shaped_equation(text, self.loc(item),
+                                                               self.shapes):
+                    model.equations.append(ir.Equation(lhs, rhs, element, self.loc(item)))
+                continue
             lhs, rhs = parse_equation(text, self.loc(item))
             model.equations.append(ir.Equation(lhs, rhs, text, self.loc(item)))
 
