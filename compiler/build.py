@@ -12,6 +12,7 @@ import re
 import shutil
 import subprocess
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -179,9 +180,36 @@ def _build_simulation(stem: str, files: dict[str, str], runtime: tuple[str, ...]
     flags = [*C_FLAGS, *sundials.compile_args()]
     sources = [n for n in files if n.endswith(".c")] + list(entry)
     name = f"lib{stem}.so" if shared else stem
-    return _cached_compile(name, {**files, **runtime_files}, [*flags, *link], lambda work: [[
+    everything = {**files, **runtime_files}
+    if len(sources) > len(entry) + 1:  # a large model's parts: compiled apart, then linked
+        objects = parallel_objects(sources, everything,
+                                   [*flags, *(PIC_FLAGS if shared else ())])
+        return _cached_compile(name, everything, [*flags, *link], lambda work: [[
+            compiler(), *flags, "-o", str(work / name), *map(str, objects), *link]])
+    return _cached_compile(name, everything, [*flags, *link], lambda work: [[
         compiler(), *flags, f"-I{work}", "-o", str(work / name),
         *[str(work / s) for s in sources], *link]])
+
+
+def parallel_objects(sources: list[str], files: dict[str, str], flags: list[str]
+                     ) -> list[Path]:
+    """Each source compiled to its own cached object (keyed by its text, every header
+    and the flags), as many at once as the machine has cores; gcc's time counts once,
+    as the wall time of the whole."""
+    headers = {n: text for n, text in files.items() if n.endswith(".h")}
+
+    def compiled(source: str) -> Path:
+        stem = Path(source).stem
+        return _cached_compile(f"{stem}.o", {source: files[source], **headers}, flags,
+                               lambda work: [[compiler(), *flags, f"-I{work}", "-c", source,
+                                              "-o", f"{stem}.o"]], counted=False)
+
+    began = time.perf_counter()
+    try:
+        with ThreadPoolExecutor(max_workers=min(len(sources), os.cpu_count() or 1)) as pool:
+            return list(pool.map(compiled, sources))
+    finally:
+        _COMPILER_SECONDS[0] += time.perf_counter() - began
 
 
 def runtime_library(runtime: tuple[str, ...], sundials: Sundials, shared: bool = False
@@ -257,9 +285,11 @@ _UNMARKED_ORPHAN_SECONDS = 3600.0
 """Unmarked scratch folders are orphans once this old (no build takes an hour)."""
 
 
-def _cached_compile(name: str, files: dict[str, str], flags, commands) -> Path:
+def _cached_compile(name: str, files: dict[str, str], flags, commands, counted: bool = True
+                    ) -> Path:
     """Write `files` into a fresh folder, run `commands(folder)` there in turn to build
-    `name`, and keep the folder in the cache under the digest of the files and flags."""
+    `name`, and keep the folder in the cache under the digest of the files and flags;
+    `counted`: the compiler's time goes into compiler_seconds()."""
     key = _digest({**files, "#cc": compiler(), "#flags": " ".join(flags)})
     target = cache_root() / "builds" / key
     executable = target / name
@@ -272,7 +302,7 @@ def _cached_compile(name: str, files: dict[str, str], flags, commands) -> Path:
         for file_name, text in files.items():
             (work / file_name).write_text(text)
         for command in commands(work):
-            _run_compiler(command, name, work)
+            _run_compiler(command, name, work, counted)
         release(work)
         try:
             os.replace(work, target)
@@ -284,7 +314,7 @@ def _cached_compile(name: str, files: dict[str, str], flags, commands) -> Path:
     return executable
 
 
-def _run_compiler(command: list[str], stem: str, folder: Path) -> None:
+def _run_compiler(command: list[str], stem: str, folder: Path, counted: bool = True) -> None:
     began = time.perf_counter()
     try:
         done = subprocess.run(command, capture_output=True, text=True, cwd=folder)
@@ -292,7 +322,8 @@ def _run_compiler(command: list[str], stem: str, folder: Path) -> None:
         raise DyncoError(f"cannot run the C compiler: {exc}", SourceLoc("dynco"),
                          "install gcc, or set CC") from None
     finally:
-        _COMPILER_SECONDS[0] += time.perf_counter() - began
+        if counted:
+            _COMPILER_SECONDS[0] += time.perf_counter() - began
     if done.returncode != 0 or done.stderr.strip():
         raise DyncoError(f"the C compiler rejected the generated code for {stem} "
                          f"(a bug in dynco):\n{done.stderr.strip()}", SourceLoc("dynco"),

@@ -29,6 +29,10 @@ class CPrinter(C99CodePrinter):
         self._slots = layout.slots
         self._access = access
         self.real = real_type
+        self._suffix = "f" if real_type == "float" else ""
+        self._symbols: dict[sympy.Symbol, str] = {}
+        self._functions: dict[tuple, str | None] = {}
+        self._read: set[sympy.Symbol] = set()  # the symbols an in-order block printed
         if real_type == "float":
             self.type_aliases = {**self.type_aliases, real: float32}
 
@@ -156,22 +160,162 @@ class CPrinter(C99CodePrinter):
 
     def uses(self, exprs: list[sympy.Expr]) -> dict[str, bool]:
         """uses_<argument>: whether code printed from `exprs` reads t or that argument."""
+        return self._uses_of({sym for expr in exprs for sym in expr.free_symbols})
+
+    def _uses_of(self, symbols: set[sympy.Symbol]) -> dict[str, bool]:
         read = {"t" if sym == TIME else self._access[self._slots[sym].kind][0]
-                for expr in exprs for sym in expr.free_symbols
-                if sym == TIME or sym in self._slots}
+                for sym in symbols if sym == TIME or sym in self._slots}
         arguments = ["t", *dict.fromkeys(argument for argument, _ in self._access.values())]
         return {f"uses_{argument}": argument in read for argument in arguments}
 
     def block(self, block: CodeBlock) -> dict:
         """Temporaries and (slot, value) results printed, and the arguments they read."""
-        sorted_order = self._settings["order"]
-        self._settings["order"] = "none" if block.in_order else sorted_order
-        try:
-            return {"temps": [(self.doprint(s), self.doprint(e)) for s, e in block.temporaries],
-                    "results": [(slot, self.doprint(e)) for slot, e in block.results],
+        if not block.in_order:
+            return {"temps": [(self._sorted(s), self._sorted(e)) for s, e in block.temporaries],
+                    "results": [(slot, self._sorted(e)) for slot, e in block.results],
                     **self.uses([e for _, e in block.temporaries + block.results])}
+        sorted_order, self._settings["order"] = self._settings["order"], "none"
+        self._read = set()
+        try:
+            return {"temps": [(self.in_order(s), self.in_order(e)) for s, e in block.temporaries],
+                    "results": [(slot, self.in_order(e)) for slot, e in block.results],
+                    **self._uses_of(self._read - {s for s, _ in block.temporaries})}
         finally:
-            self._settings["order"] = sorted_order
+            self._settings["order"], self._read = sorted_order, set()
+
+    def _sorted(self, expr: sympy.Basic) -> str:
+        """`doprint(expr)`, an atom (a start value, a symbol) written directly."""
+        return self._direct(expr) if expr.is_Atom and not expr.is_NumberSymbol \
+            else self.doprint(expr)
+
+    def in_order(self, expr: sympy.Basic) -> str:
+        """`doprint(expr)` with terms and factors as they stand, written directly for the
+        nodes the CasADi path's algorithm is made of (sympy's printer rebuilds and
+        re-examines every product, the bulk of a large model's generate phase); any other
+        node sends the whole expression to sympy's printer."""
+        try:
+            return self._direct(expr)
+        except _Indirect:
+            self._read |= expr.free_symbols
+            return self.doprint(expr)
+
+    def _direct(self, expr: sympy.Basic) -> str:
+        if expr.is_Symbol:
+            self._read.add(expr)
+            text = self._symbols.get(expr)
+            if text is None:
+                text = self._symbols[expr] = self._print_Symbol(expr)
+            return text
+        if expr.is_Number:
+            return self._direct_number(expr)
+        if expr.is_Add:
+            return self._direct_sum(expr)
+        if expr.is_Mul:
+            return self._direct_product(expr)
+        if expr.is_Pow:
+            return self._direct_power(expr.base, expr.exp)
+        name = self._function_name(expr)
+        return f"{name}({', '.join(self._direct(arg) for arg in expr.args)})"
+
+    def _direct_number(self, expr: sympy.Number) -> str:
+        if expr.is_Integer:
+            return self._print_Integer(expr)
+        if expr.is_Float and expr.is_finite:
+            return self._print_Float(expr)
+        if expr.is_Rational:
+            return self._print_Rational(expr)
+        raise _Indirect
+
+    def _direct_sum(self, expr: sympy.Add) -> str:
+        """As sympy's StrPrinter._print_Add: a leading minus becomes the operator."""
+        words = []
+        for term in expr.args:
+            text = self._direct(term)
+            sign = "+"
+            if text.startswith("-") and not term.is_Add:
+                sign, text = "-", text[1:]
+            words += [sign, f"({text})" if term.is_Add or _precedence(term) < _ADD else text]
+        sign = words.pop(0)
+        return ("" if sign == "+" else sign) + " ".join(words)
+
+    def _direct_product(self, expr: sympy.Mul) -> str:
+        """As sympy's CodePrinter._print_Mul: the sign taken out, factors with a negative
+        rational exponent into the denominator."""
+        level = _precedence(expr)
+        factors, sign = expr.args, ""
+        if _is_number(factors[0]) and _negative(factors[0]):
+            sign = "-"
+            factors = _negated(factors)
+        numerator, denominator, bracketed = [], [], []
+        for item in factors:
+            exp = item.exp if item.is_Pow else None
+            if exp is not None and exp.is_Rational and exp.is_negative and item.is_commutative:
+                if exp is not _MINUS_ONE:
+                    denominator.append(self._direct_power(item.base, -exp))
+                    continue
+                if isinstance(item.base, sympy.Mul) and len(item.base.args) != 1:
+                    bracketed.append(item.base)
+                denominator.append(item.base)
+            else:
+                numerator.append(item)
+        numerator = numerator or [sympy.S.One]
+        if len(numerator) == 1 and sign == "-":
+            upper = [self._parenthesized(numerator[0], _UNARY_MINUS)]
+        else:
+            upper = [self._parenthesized(item, level) for item in numerator]
+        lower = [item if isinstance(item, str) else self._parenthesized(item, level)
+                 for item in denominator]
+        for base in bracketed:  # sympy's bracket of a product under 1/(...), found by ==
+            k = next(k for k, item in enumerate(denominator)
+                     if not isinstance(item, str) and item == base)
+            lower[k] = f"({lower[k]})"
+        if not lower:
+            return sign + "*".join(upper)
+        if len(lower) == 1:
+            return sign + "*".join(upper) + "/" + lower[0]
+        return sign + "*".join(upper) + f"/({'*'.join(lower)})"
+
+    def _direct_power(self, base: sympy.Basic, exp: sympy.Basic) -> str:
+        """As _print_Pow, then C99CodePrinter's; a power printed in a denominator (its
+        precedence is a power's there, never parenthesised)."""
+        if _unrolled(exp):
+            product = "*".join([self._parenthesized(base, 100)] * abs(int(exp)))
+            return f"({product})" if exp.p > 0 else f"{self.number(1.0)}/({product})"
+        if exp.is_Integer:
+            if exp is _MINUS_ONE:
+                return f"{self.number(1.0)}/{self._parenthesized(base, 100)}"
+            return f"{self._ns}pow{self._suffix}({self._direct(base)}, {self._direct(exp)})"
+        if exp.is_Rational and exp.p == 1 and exp.q in (2, 3):
+            name = "sqrt" if exp.q == 2 else "cbrt"
+            return f"{self._ns}{name}{self._suffix}({self._direct(base)})"
+        if (exp.is_Rational or exp.is_Float) and float(exp) not in (-1.0, 0.5):
+            return f"{self._ns}pow{self._suffix}({self._direct(base)}, {self._direct(exp)})"
+        raise _Indirect
+
+    def _parenthesized(self, item: sympy.Basic, level: float) -> str:
+        """StrPrinter.parenthesize: brackets at or below `level`."""
+        text = self._direct(item)
+        return f"({text})" if _precedence(item) <= level else text
+
+    def _function_name(self, expr: sympy.Basic) -> str:
+        """The C function a call of these arguments prints as, from sympy's printer on
+        stand-ins; only calls that print as `name(arg, ...)`."""
+        if not isinstance(expr, sympy.Function) or hasattr(expr, "precedence") or (
+                isinstance(expr, sympy.Abs) and expr.args[0].is_integer is not False):
+            raise _Indirect
+        key = (expr.func, len(expr.args))
+        if key not in self._functions:
+            try:
+                stand_in = self._stand_in(expr)
+                printed = self._print(stand_in)
+            except Exception:  # noqa: BLE001 - a function that takes no stand-ins
+                printed, stand_in = "", expr
+            arguments = ", ".join(str(arg) for arg in stand_in.args)
+            name = printed[:-len(arguments) - 2] if printed.endswith(f"({arguments})") else ""
+            self._functions[key] = name if re.fullmatch(r"[A-Za-z_]\w*", name) else None
+        if self._functions[key] is None:
+            raise _Indirect
+        return self._functions[key]
 
     def program(self, program: Program) -> dict:
         """The steps of a straight-line program, printed; solve steps say how to solve,
@@ -221,6 +365,52 @@ class CPrinter(C99CodePrinter):
 
 
 _CALL = re.compile(r"([A-Za-z_]\w*)\(")
+
+
+class _Indirect(Exception):
+    """A node the direct printer leaves to sympy's."""
+
+
+_ADD, _MUL, _ATOM = 40, 50, 1000
+_MINUS_ONE = sympy.S.NegativeOne
+_UNARY_MINUS = 55  # between a product and a power, as sympy puts it
+"""sympy's printing precedences (sympy.printing.precedence)."""
+
+
+def _is_number(expr: sympy.Basic) -> bool:
+    return expr.is_Integer or expr.is_Rational or (expr.is_Float and expr.is_finite)
+
+
+def _negative(number: sympy.Number) -> bool:
+    return number.p < 0 if number.is_Rational else float(number) < 0
+
+
+def _precedence(expr: sympy.Basic) -> float:
+    """sympy's precedence() of the nodes the direct printer writes."""
+    if expr.is_Add:
+        return _ADD
+    if expr.is_Mul:
+        first = expr.args[0]
+        return _ADD if _is_number(first) and _negative(first) else _MUL
+    if expr.is_Pow:
+        return 60
+    if expr.is_Number:
+        if _negative(expr):
+            return _ADD
+        return _ATOM if expr.is_Integer or expr.is_Float else _MUL
+    if expr.is_Function:
+        return 70
+    return _ATOM
+
+
+def _negated(factors: tuple) -> tuple:
+    """The factors of -product as sympy's _keep_coeff(-c, rest) gives them."""
+    coefficient, rest = factors[0], factors[1:]
+    if coefficient is _MINUS_ONE:
+        return rest[0].args if len(rest) == 1 and rest[0].is_Mul else rest
+    if len(rest) == 1 and (rest[0].is_Symbol or rest[0].is_Function):
+        return (-coefficient, rest[0])
+    raise _Indirect
 
 
 def _unrolled(exp: sympy.Expr) -> bool:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import jinja2
 import sympy
@@ -44,6 +44,19 @@ def _quick_compile(model: DerivedModel) -> int:
     statements = sum(len(block.temporaries) + len(block.results)
                      for block in (model.rhs, model.jacobian, model.columns))
     return statements if statements >= QUICK_COMPILE_STATEMENTS else 0
+
+
+def _parts(model: DerivedModel, context: dict) -> dict[str, tuple[dict, str]]:
+    """The functions of a large model file that go into files of their own (printed
+    block, output argument), so that gcc compiles them in parallel and a change elsewhere
+    in the model leaves their objects cached; none for a small model, a DAE or a program
+    of solves (whose functions share its evaluate())."""
+    if not context["quick_compile"] or model.implicit is not None or model.program is not None:
+        return {}
+    parts = {"rhs": (context["rhs"], "xdot"), "columns": (context["columns"], "y")}
+    if context["jacobian_pattern"] is not None:
+        parts["jac"] = (context["jac"], "J")
+    return parts
 
 
 def generate(model: DerivedModel) -> GeneratedCode:
@@ -98,8 +111,12 @@ def generate(model: DerivedModel) -> GeneratedCode:
         variables=_variables(model),
         events=None if model.events is None else event_context(model, printer),
     )
+    context["parts"] = _parts(model, context)
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
              f"{stem}_model.h": env.get_template("model.h.j2").render(context)}
+    part = env.get_template("model_part.c.j2")
+    for name, (block, out) in context["parts"].items():
+        files[f"{stem}_{name}.c"] = part.render(context, part=name, block=block, out=out)
     return GeneratedCode(stem, files, IDA_RUNTIME_SOURCES if model.implicit else RUNTIME_SOURCES)
 
 
@@ -211,7 +228,7 @@ def _by_nonzero(jacobian: CodeBlock, pattern: JacobianPattern | None) -> CodeBlo
     n = pattern.n
     index = {pattern.rows[k] + n * col: k for col in range(n)
              for k in range(pattern.column_start[col], pattern.column_start[col + 1])}
-    return CodeBlock(jacobian.temporaries, [(index[slot], e) for slot, e in jacobian.results])
+    return replace(jacobian, results=[(index[slot], e) for slot, e in jacobian.results])
 
 
 def _default(value: sympy.Expr) -> str:
