@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Callable
 
 from dynco.compiler import cache
-from dynco.compiler.build import build_executable, build_library
+from dynco.compiler.build import (build_executable, build_library, check_klu_linked,
+                                  require_klu)
 from dynco.compiler.progress import heartbeat
 from dynco.compiler.timings import Timings, timed
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -85,10 +86,21 @@ EXIT_USAGE = 2
 
 
 def build_model(model, progress: Progress | None = None, library: bool = False,
-                timings: Timings | None = None) -> Path:
+                timings: Timings | None = None, linear_solver: str | None = None) -> Path:
     """The simulation executable of `model` (a file path or a dsl.Model), cached; with
     `library` its shared library instead (runtime_c/dy_library.h); the time of each phase
-    into `timings`."""
+    into `timings`. KLU asked for (`linear_solver` or the model's experiment) and not in
+    the build is an error."""
+    built, asked, where = _built(model, progress, library, timings)
+    if "klu" in (linear_solver, asked):
+        check_klu_linked(built, where if asked == "klu" else SourceLoc("--linear-solver"))
+    return built
+
+
+def _built(model, progress: Progress | None, library: bool, timings: Timings | None
+           ) -> tuple[Path, str | None, SourceLoc]:
+    """The build, the linear solver its model's experiment asks for (None on a cache hit)
+    and where the model is."""
     say = progress or (lambda _msg: None)
     target = LIBRARY_TARGET if library else TARGET
     if isinstance(model, (str, os.PathLike)):
@@ -100,7 +112,7 @@ def build_model(model, progress: Progress | None = None, library: bool = False,
         if hit is not None:
             for warning in cache.recorded_warnings(path, target):
                 sys.stderr.write(warning + "\n")
-            return hit
+            return hit, None, SourceLoc(str(path))
     from dynco.compiler.pipeline import read, run
     from dynco.compiler.targets.simulation import generate
     started = _time.perf_counter()
@@ -112,12 +124,15 @@ def build_model(model, progress: Progress | None = None, library: bool = False,
         sys.stderr.write(warning + "\n")
     code = products.code
     say(f"compiling {code.stem} ({_time.perf_counter() - started:.2f} s to derive)")
+    asked = products.system.experiment.linear_solver
+    if asked == "klu":
+        require_klu(model_ir.loc)
     build = build_library if library else build_executable
     with heartbeat(progress, f"compiling {code.stem}"), timed(timings, "gcc"):
         built = build(code.stem, code.files, code.runtime)
     if model_ir.sources and isinstance(model, (str, os.PathLike)):
         cache.record(model, target, model_ir.sources, model_ir.resolutions, built, warnings)
-    return built
+    return built, asked, model_ir.loc
 
 
 def run_arguments(stop_time: float | None = None, params: dict | None = None,
@@ -146,7 +161,9 @@ def simulate_to_file(model, output: str | Path, stop_time: float | None = None,
                      max_rows: int | None = None, linear_solver: str | None = None,
                      timings: Timings | None = None) -> None:
     """Build (or reuse) the executable and run it, writing the CSV to `output`."""
-    executable = build_model(model, progress, timings=timings)
+    if linear_solver == "klu":
+        require_klu(SourceLoc("--linear-solver"))
+    executable = build_model(model, progress, timings=timings, linear_solver=linear_solver)
     args = run_arguments(stop_time, params, rtol, atol, output_interval, outputs_only,
                          max_rows, linear_solver)
     with timed(timings, "run"):
@@ -198,10 +215,13 @@ def simulate(model, stop_time: float | None = None, params: dict | None = None,
         return result
 
 
-def load_library(model, progress: Progress | None = None):
+def load_library(model, progress: Progress | None = None, linear_solver: str | None = None):
     """The model's shared library (compiler/library.py), built if needed and loaded."""
     from dynco.compiler import library
-    return library.load(build_model(model, progress, library=True))
+    if linear_solver == "klu":
+        require_klu(SourceLoc("linear_solver"))
+    return library.load(build_model(model, progress, library=True,
+                                    linear_solver=linear_solver))
 
 
 def parameter_slots(lib, params: dict | None) -> dict[int, float]:
@@ -217,7 +237,7 @@ def parameter_slots(lib, params: dict | None) -> dict[int, float]:
 
 def _simulate_in_process(model, stop_time, params, rtol, atol, output_interval, progress,
                          outputs_only, max_rows, linear_solver) -> SimulationResult:
-    lib = load_library(model, progress)
+    lib = load_library(model, progress, linear_solver)
     p = lib.parameters(parameter_slots(lib, params))
     options = lib.options(stop_time, rtol, atol, output_interval, outputs_only, max_rows,
                           linear_solver)

@@ -142,6 +142,28 @@ def _lib_dir(prefix: Path) -> Path:
     return prefix / "lib"
 
 
+KLU_HINT = ("install SuiteSparse's KLU (`sudo apt-get install libsuitesparse-dev`; SUNDIALS "
+            "needs its sunlinsol_klu library too) and build again, or use --linear-solver "
+            "band or dense")
+
+
+def require_klu(where: SourceLoc) -> None:
+    """Refuse, before any compiling, a build asked for KLU when this toolchain cannot
+    link it."""
+    sundials = find_sundials()
+    if sundials.klu is None:
+        raise DyncoError(f"the linear solver KLU was asked for, and SUNDIALS in {sundials.lib} "
+                         "has no KLU solver or SuiteSparse's klu.h is missing", where, KLU_HINT)
+
+
+def check_klu_linked(built: Path, where: SourceLoc) -> None:
+    """A built executable or library asked for KLU has SUNDIALS' KLU solver in it (its
+    symbol table names SUNLinSol_KLU, statically or dynamically linked)."""
+    if b"SUNLinSol_KLU" not in built.read_bytes():
+        raise DyncoError(f"the linear solver KLU was asked for, and {built} was built "
+                         "without it", where, KLU_HINT)
+
+
 def compiler() -> str:
     return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc") or "cc"
 
