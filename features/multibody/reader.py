@@ -1,20 +1,24 @@
 """The `multibody:` section of a model file -> MultibodyIR (see docs/multibody.md)."""
 from __future__ import annotations
 
+from typing import Iterator
+
 import sympy
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from dynco.dsl.source import DyncoError
+from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.yaml.nodes import NodeReader
 from dynco.features.multibody import ir as mb
 
-SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures")
+SECTION_KEYS = ("gravity", "coordinates", "speeds", "frames", "bodies", "forces", "measures",
+                "constraints", "dependent")
 COORDINATE_KEYS = ("start", "unit", "doc")
 SPEED_KEYS = ("start", "unit", "doc", "rate_of", "frame", "velocity", "angular_velocity")
 FRAME_KEYS = ("parent", "rotate", "translate")
 BODY_KEYS = ("frame", "mass", "cg", "inertia", "doc")
 FORCE_KEYS = ("body", "point", "force", "torque", "in", "reaction")
 SPRING_KEYS = ("between", "points", "stiffness", "damping", "length")
+CONSTRAINT_KEYS = mb.CONSTRAINT_KINDS + ("radius", "tyre_radius", "axle", "height")
 MEASURE_KEYS = ("frame", "point", "in", "unit", "doc") + mb.MEASURE_QUANTITIES
 ZERO: mb.Vector = (sympy.Integer(0),) * 3
 
@@ -175,12 +179,18 @@ class _Section:
         return mb.SpringDamper((bodies[0], bodies[1]), (points[0], points[1]), law["stiffness"],
                                law["damping"], law["length"], loc)
 
+    def kinded(self, node: Node, item: str, allowed: tuple[str, ...], kinds: tuple[str, ...]
+               ) -> Iterator[tuple[str, str, dict[str, Node], SourceLoc, list[str]]]:
+        """(name, what, fields, location, the kinds given) of each entry of a section whose
+        entries are each of one kind (a measure's quantity, a constraint's kind)."""
+        for name, key_node, value in self.r.entries(node, f"{item}s"):
+            what = f"{item} {name}"
+            fields = {k: v for k, _, v in self.r.entries(value, what, allowed)}
+            yield name, what, fields, self.r.loc(key_node), [k for k in kinds if k in fields]
+
     def measures(self, system: mb.MultibodyIR, node: Node) -> None:
-        for name, key_node, value in self.r.entries(node, "measures"):
-            what = f"measure {name}"
-            fields = {k: v for k, _, v in self.r.entries(value, what, MEASURE_KEYS)}
-            loc = self.r.loc(key_node)
-            kinds = [k for k in mb.MEASURE_QUANTITIES if k in fields]
+        for name, what, fields, loc, kinds in self.kinded(node, "measure", MEASURE_KEYS,
+                                                          mb.MEASURE_QUANTITIES):
             if "frame" not in fields or len(kinds) != 1:
                 raise DyncoError(f"{what} needs `frame:` and one of "
                                  f"{', '.join(mb.MEASURE_QUANTITIES)} (an axis)", loc,
@@ -191,3 +201,46 @@ class _Section:
                 self.vector(fields["point"], f"point of {name}") if "point" in fields else ZERO,
                 self.r.text(fields["in"], "in") if "in" in fields else mb.WORLD,
                 self.r.unit(fields, name), self.r.doc(fields, name), loc)
+
+    def constraints(self, system: mb.MultibodyIR, node: Node) -> None:
+        for name, what, fields, loc, kinds in self.kinded(node, "constraint", CONSTRAINT_KEYS,
+                                                          mb.CONSTRAINT_KINDS):
+            if len(kinds) != 1:
+                raise DyncoError(f"{what} needs exactly one of "
+                                 f"{', '.join(mb.CONSTRAINT_KINDS)}", loc,
+                                 "e.g. `loop: {position: \"l1*cos(q1) - l3*cos(q3) - d\"}`, "
+                                 "`blade: {velocity: \"-sin(th)*ux + cos(th)*uy\"}` or "
+                                 "`contact: {rolling: wheel, radius: R}`")
+            constraint = mb.Constraint(name, kinds[0], loc)
+            if kinds[0] != "rolling":
+                constraint.expr = self.r.expression(fields[kinds[0]], f"{kinds[0]} of {what}")
+                system.constraints[name] = constraint
+                continue
+            if "radius" not in fields:
+                raise DyncoError(f"rolling {what} has no radius", loc,
+                                 "give the wheel's `radius:` (and `tyre_radius:` for a torus)")
+            constraint.body = self.r.text(fields["rolling"], f"body of {what}")
+            constraint.radius = self.r.expression(fields["radius"], f"radius of {what}",
+                                                  numeric=True)
+            if "tyre_radius" in fields:
+                constraint.tyre_radius = self.r.expression(
+                    fields["tyre_radius"], f"tyre_radius of {what}", numeric=True)
+            if "axle" in fields:
+                constraint.axle = self.axis(fields["axle"], f"axle of {what}")
+            if "height" in fields:
+                constraint.height = self.flag(fields["height"], f"height of {what}")
+            system.constraints[name] = constraint
+
+    def flag(self, node: Node, what: str) -> bool:
+        value = self.r.scalar(node, what)
+        if not isinstance(value, bool):
+            raise DyncoError(f"{what} must be true or false", self.r.loc(node))
+        return value
+
+    def dependent(self, system: mb.MultibodyIR, node: Node) -> None:
+        if not isinstance(node, SequenceNode):
+            raise DyncoError("dependent must be a list of coordinates and speeds",
+                             self.r.loc(node), "e.g. dependent: [q2, q3, u2, u3]")
+        system.dependent = [self.r.text(item, "a dependent coordinate or speed")
+                            for item in node.value]
+        system.dependent_loc = self.r.loc(node)

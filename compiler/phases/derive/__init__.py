@@ -1,10 +1,12 @@
 """derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy
 
 from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
-from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.ir.system import ExplicitBlock, OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 from dynco.compiler.phases.derive.layout import storage_layout
 from dynco.compiler.phases.derive.program import program_blocks
@@ -21,7 +23,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     that locates events (elsewhere they are evaluated directly)."""
     recorded = recorded_columns(ode)
     if ode.implicit is not None:
-        return residual_model(ode, recorded, column_units(ode, recorded))
+        return _residual_model(ode, recorded, switching)
     switches = frozen_switches(ode) if switching else None
     frozen = ode if switches is None else switches.system
     indicators = None
@@ -57,6 +59,21 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
         jacobian_pattern=(pattern_of(len(ode.states), [slot for slot, _ in jacobian.results])
                           if analytic else None),
         **_discrete_blocks(ode, program, values, switches, indicators))
+
+
+def _residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
+                    switching: bool) -> DerivedModel:
+    """A DAE for IDA (derive/residual.py) with its sampled blocks and events, the moving
+    switches of its residuals frozen on flags where the target locates events."""
+    dae = ode.implicit
+    # the residuals as one block of named assignments, which the switches freeze in order
+    named = ExplicitBlock([(symbol(f"residual {i}"), r) for i, r in enumerate(dae.residuals)])
+    switches = frozen_switches(replace(ode, blocks=[named])) if switching else None
+    residuals = [r for _, r in (named.assignments if switches is None
+                                else switches.assignments)]
+    model = residual_model(ode, recorded, column_units(ode, recorded),
+                           discrete_names(ode) + (switches.flags if switches else []), residuals)
+    return replace(model, **_discrete_blocks(ode, None, dae.definitions, switches, None))
 
 
 CASADI_STATES = 50

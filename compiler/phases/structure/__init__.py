@@ -160,12 +160,7 @@ def _explicit(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str],
 def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Recording
               ) -> OdeSystem:
     """The residual system F(t, y, y') = 0: differential states first, then the algebraic
-    unknowns (demoted states first)."""
-    if flat.discrete or flat.located_events:
-        loc = flat.discrete[0].loc if flat.discrete else flat.located_events[0].loc
-        raise DyncoError(f"{flat.name} is a DAE for IDA and has discrete blocks or events, "
-                         "which the IDA target cannot combine yet", loc,
-                         "keep discrete blocks and events out of models that need IDA")
+    unknowns (demoted states first); sampled blocks and events as on the ODE path."""
     derivatives = [derivative_symbol(n) for n in reduced.differential]
     algebraic = [symbol(n) for n in reduced.demoted]
     algebraic += [u for u in reduced.unknowns if u not in derivatives and u not in algebraic]
@@ -188,7 +183,8 @@ def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Record
         flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
         [], [], outputs=[(n, out.expr) for n, out in flat.outputs.items()],
         variables=recording.variables, experiment=flat.experiment, units=recording.units,
-        aliases=recording.aliases,
+        aliases=recording.aliases, discrete=schedule(flat),
+        discrete_variables=list(flat.events.variables.values()), events=flat.located_events,
         implicit=ImplicitSystem(unknowns, derivatives, residuals, guesses, declared, expanded,
                                 reduced.differentiated > 0))
 
@@ -401,6 +397,8 @@ def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]] | 
             raise DyncoError(f"algebraic loop: {node.label} is defined in terms of itself",
                              node.loc, "break the loop, or make one of its quantities a state")
         return [(node.symbol, node.definition)]
+    if len(block) == 1 and (solved := solved_at_sight(block[0].equation, block[0].symbol)):
+        return [(block[0].symbol, solved)]
     unknowns = [node.symbol for node in block]
     matrix = None
     if len(block) <= MAX_LINEAR_BLOCK:
@@ -419,6 +417,18 @@ def _solve_block(block: list[_Node]) -> list[tuple[sympy.Symbol, sympy.Expr]] | 
     if matrix.det() == 0:
         _raise_singular(block)
     return list(zip(unknowns, matrix.LUsolve(rhs)))
+
+
+def solved_at_sight(residual: sympy.Expr, unknown: sympy.Symbol) -> sympy.Expr | None:
+    """The solution of `unknown + rest = 0` with rest free of the unknown (der(x) = ...
+    written as a residual): -rest, as sympy.linear_eq_to_matrix and the division by its
+    coefficient 1 give it, without building the matrices (a third of the structure phase
+    on a 5000-equation chain); None for any other residual."""
+    terms = sympy.Add.make_args(residual)
+    rest = [term for term in terms if term != unknown]
+    if len(rest) != len(terms) - 1 or any(unknown in term.free_symbols for term in rest):
+        return None
+    return -sympy.Add(*rest) / sympy.S.One
 
 
 def _torn_block(block: list[_Node]) -> TornBlock:
