@@ -3,8 +3,9 @@
  * takes (right-hand side, event indicators), the failure report, and the
  * choice of method (`auto`, docs/model-format.md) with its switch to BDF.
  *
- * An integrator is a dy_stepper: CVODE BDF and Adams (dy_cvode_main.c),
- * ARKODE's explicit Runge-Kutta methods (dy_arkode.c).
+ * An integrator is a dy_stepper: CVODE BDF and Adams (dy_cvode.c), ARKODE's
+ * explicit Runge-Kutta methods (dy_arkode.c); what every stepper shares is
+ * dy_stepper.c's, which an FMU's co-simulation steps use too (dy_fmu_cvode.c).
  *
  * Builds against SUNDIALS 6.x and 7.x (double precision).
  */
@@ -76,5 +77,9 @@ int dy_ode_rhs(sunrealtype t, N_Vector x, N_Vector xdot, void *user);
 /* Root finding on the model's event indicators, each in its own direction;
  * 0 or -1. */
 int dy_ode_attach_roots(dy_stepper *s, const dy_model *m);
+/* One call of the integrator: to t, never beyond stop; *tret where it
+ * stopped (in: where it starts). Returns DY_STEP_REACHED, DY_STEP_ROOT,
+ * DY_STEP_CHECK (after s->check_steps steps, if set) or a failure flag. */
+int dy_ode_step_to(dy_stepper *s, double t, double stop, double *tret);
 
 #endif /* DY_ODE_H */
