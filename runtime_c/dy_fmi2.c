@@ -20,6 +20,8 @@ typedef struct {
 } instance;
 
 static const fmi2Status STATUS[] = {fmi2OK, fmi2Warning, fmi2Discard, fmi2Error};
+#define DY_FMI_STATUS fmi2Status /* for dy_fmu.h's DY_FMI_NOT_PROVIDED */
+#define DY_FMI_REAL "Real"
 
 static void log_message(void *env, int error, const char *message)
 {
@@ -130,103 +132,40 @@ fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
 }
 
 /* Every variable is a Real: the other types have no value references. */
-static fmi2Status no_such_type(fmi2Component c, size_t nvr, const char *function)
-{
-    if (c == NULL)
-        return fmi2Error;
-    if (nvr == 0)
-        return fmi2OK;
-    dy_fmu_error(fmu_of(c), "%s: %s has only Real variables", function, fmu_of(c)->m->name);
-    return fmi2Error;
-}
+DY_FMI_NO_VALUES(fmi2GetInteger, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                  fmi2Integer value[]), (void)vr; (void)value)
 
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Integer value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2GetInteger");
-}
+DY_FMI_NO_VALUES(fmi2GetBoolean, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                  fmi2Boolean value[]), (void)vr; (void)value)
 
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          fmi2Boolean value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2GetBoolean");
-}
+DY_FMI_NO_VALUES(fmi2GetString, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                 fmi2String value[]), (void)vr; (void)value)
 
-fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         fmi2String value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2GetString");
-}
+DY_FMI_NO_VALUES(fmi2SetInteger, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                  const fmi2Integer value[]), (void)vr; (void)value)
 
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Integer value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2SetInteger");
-}
+DY_FMI_NO_VALUES(fmi2SetBoolean, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                  const fmi2Boolean value[]), (void)vr; (void)value)
 
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                          const fmi2Boolean value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2SetBoolean");
-}
-
-fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                         const fmi2String value[])
-{
-    (void)vr; (void)value;
-    return no_such_type(c, nvr, "fmi2SetString");
-}
+DY_FMI_NO_VALUES(fmi2SetString, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
+                                 const fmi2String value[]), (void)vr; (void)value)
 
 /* canGetAndSetFMUstate and canSerializeFMUstate are false in the model description. */
-static fmi2Status not_provided(fmi2Component c, const char *function)
-{
-    if (c != NULL)
-        dy_fmu_error(fmu_of(c), "%s is not provided by this FMU", function);
-    return fmi2Error;
-}
+DY_FMI_NOT_PROVIDED(fmi2GetFMUstate, (fmi2Component i, fmi2FMUstate *s), (void)s)
 
-fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
-{
-    (void)s;
-    return not_provided(c, "fmi2GetFMUstate");
-}
+DY_FMI_NOT_PROVIDED(fmi2SetFMUstate, (fmi2Component i, fmi2FMUstate s), (void)s)
 
-fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
-{
-    (void)s;
-    return not_provided(c, "fmi2SetFMUstate");
-}
+DY_FMI_NOT_PROVIDED(fmi2FreeFMUstate, (fmi2Component i, fmi2FMUstate *s), (void)s)
 
-fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
-{
-    (void)s;
-    return not_provided(c, "fmi2FreeFMUstate");
-}
+DY_FMI_NOT_PROVIDED(fmi2SerializedFMUstateSize, (fmi2Component i, fmi2FMUstate s,
+                                                 size_t *size), (void)s; (void)size)
 
-fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *size)
-{
-    (void)s; (void)size;
-    return not_provided(c, "fmi2SerializedFMUstateSize");
-}
+DY_FMI_NOT_PROVIDED(fmi2SerializeFMUstate, (fmi2Component i, fmi2FMUstate s, fmi2Byte bytes[],
+                                            size_t size), (void)s; (void)bytes; (void)size)
 
-fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte bytes[],
-                                 size_t size)
-{
-    (void)s; (void)bytes; (void)size;
-    return not_provided(c, "fmi2SerializeFMUstate");
-}
-
-fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size,
-                                   fmi2FMUstate *s)
-{
-    (void)bytes; (void)size; (void)s;
-    return not_provided(c, "fmi2DeSerializeFMUstate");
-}
+DY_FMI_NOT_PROVIDED(fmi2DeSerializeFMUstate, (fmi2Component i, const fmi2Byte bytes[],
+                                              size_t size, fmi2FMUstate *s),
+                    (void)bytes; (void)size; (void)s)
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2ValueReference vUnknown_ref[],
@@ -310,21 +249,17 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal
 
 /* ---- Co-Simulation -------------------------------------------------- */
 
-fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                       size_t nvr, const fmi2Integer order[],
-                                       const fmi2Real value[])
-{
-    (void)vr; (void)nvr; (void)order; (void)value;
-    return not_provided(c, "fmi2SetRealInputDerivatives");
-}
+DY_FMI_NOT_PROVIDED(fmi2SetRealInputDerivatives, (fmi2Component i,
+                                                  const fmi2ValueReference vr[], size_t nvr,
+                                                  const fmi2Integer order[],
+                                                  const fmi2Real value[]),
+                    (void)vr; (void)nvr; (void)order; (void)value)
 
-fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
-                                        size_t nvr, const fmi2Integer order[],
-                                        fmi2Real value[])
-{
-    (void)vr; (void)nvr; (void)order; (void)value;
-    return not_provided(c, "fmi2GetRealOutputDerivatives");
-}
+DY_FMI_NOT_PROVIDED(fmi2GetRealOutputDerivatives, (fmi2Component i,
+                                                   const fmi2ValueReference vr[], size_t nvr,
+                                                   const fmi2Integer order[],
+                                                   fmi2Real value[]),
+                    (void)vr; (void)nvr; (void)order; (void)value)
 
 fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize,
@@ -339,16 +274,10 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
     return terminated ? fmi2Discard : fmi2OK;
 }
 
-fmi2Status fmi2CancelStep(fmi2Component c)
-{
-    return not_provided(c, "fmi2CancelStep");
-}
+DY_FMI_NOT_PROVIDED(fmi2CancelStep, (fmi2Component i), (void)0)
 
-fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
-{
-    (void)s; (void)value;
-    return not_provided(c, "fmi2GetStatus");
-}
+DY_FMI_NOT_PROVIDED(fmi2GetStatus, (fmi2Component i, const fmi2StatusKind s,
+                                    fmi2Status *value), (void)s; (void)value)
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
 {
@@ -356,14 +285,11 @@ fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *
         *value = fmu_of(c)->t;
         return fmi2OK;
     }
-    return not_provided(c, "fmi2GetRealStatus");
+    return STATUS[dy_fmu_not_provided(fmu_of(c), "fmi2GetRealStatus")];
 }
 
-fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
-{
-    (void)s; (void)value;
-    return not_provided(c, "fmi2GetIntegerStatus");
-}
+DY_FMI_NOT_PROVIDED(fmi2GetIntegerStatus, (fmi2Component i, const fmi2StatusKind s,
+                                           fmi2Integer *value), (void)s; (void)value)
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
                                 fmi2Boolean *value)
@@ -372,11 +298,8 @@ fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
         *value = fmu_of(c)->terminated ? fmi2True : fmi2False;
         return fmi2OK;
     }
-    return not_provided(c, "fmi2GetBooleanStatus");
+    return STATUS[dy_fmu_not_provided(fmu_of(c), "fmi2GetBooleanStatus")];
 }
 
-fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
-{
-    (void)s; (void)value;
-    return not_provided(c, "fmi2GetStringStatus");
-}
+DY_FMI_NOT_PROVIDED(fmi2GetStringStatus, (fmi2Component i, const fmi2StatusKind s,
+                                          fmi2String *value), (void)s; (void)value)

@@ -24,6 +24,8 @@ typedef struct {
 } instance;
 
 static const fmi3Status STATUS[] = {fmi3OK, fmi3Warning, fmi3Discard, fmi3Error};
+#define DY_FMI_STATUS fmi3Status /* for dy_fmu.h's DY_FMI_NOT_PROVIDED */
+#define DY_FMI_REAL "Float64"
 
 static void log_message(void *env, int error, const char *message)
 {
@@ -36,13 +38,6 @@ static void log_message(void *env, int error, const char *message)
 static dy_fmu *fmu_of(fmi3Instance i)
 {
     return i != NULL ? ((instance *)i)->fmu : NULL;
-}
-
-static fmi3Status not_provided(fmi3Instance i, const char *function)
-{
-    if (i != NULL)
-        dy_fmu_error(fmu_of(i), "%s is not provided by this FMU", function);
-    return fmi3Error;
 }
 
 static instance *instantiate(fmi3String token, int co_simulation,
@@ -178,29 +173,13 @@ fmi3Status fmi3SetFloat64(fmi3Instance i, const fmi3ValueReference vr[], size_t 
 }
 
 /* Every variable is a Float64: the other types have no value references. */
-static fmi3Status no_such_type(fmi3Instance i, size_t nvr, const char *function)
-{
-    if (i == NULL)
-        return fmi3Error;
-    if (nvr == 0)
-        return fmi3OK;
-    dy_fmu_error(fmu_of(i), "%s: %s has only Float64 variables", function, fmu_of(i)->m->name);
-    return fmi3Error;
-}
-
 #define NO_VARIABLES_OF(type, get, set)                                                   \
-    fmi3Status get(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,             \
-                   type values[], size_t nValues)                                        \
-    {                                                                                    \
-        (void)vr; (void)values; (void)nValues;                                           \
-        return no_such_type(i, nvr, #get);                                               \
-    }                                                                                    \
-    fmi3Status set(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,             \
-                   const type values[], size_t nValues)                                  \
-    {                                                                                    \
-        (void)vr; (void)values; (void)nValues;                                           \
-        return no_such_type(i, nvr, #set);                                               \
-    }
+    DY_FMI_NO_VALUES(get, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,     \
+                           type values[], size_t nValues),                               \
+                     (void)vr; (void)values; (void)nValues)                              \
+    DY_FMI_NO_VALUES(set, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,     \
+                           const type values[], size_t nValues),                         \
+                     (void)vr; (void)values; (void)nValues)
 
 NO_VARIABLES_OF(fmi3Float32, fmi3GetFloat32, fmi3SetFloat32)
 NO_VARIABLES_OF(fmi3Int8, fmi3GetInt8, fmi3SetInt8)
@@ -214,90 +193,51 @@ NO_VARIABLES_OF(fmi3UInt64, fmi3GetUInt64, fmi3SetUInt64)
 NO_VARIABLES_OF(fmi3Boolean, fmi3GetBoolean, fmi3SetBoolean)
 NO_VARIABLES_OF(fmi3String, fmi3GetString, fmi3SetString)
 
-fmi3Status fmi3GetBinary(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                         size_t valueSizes[], fmi3Binary values[], size_t nValues)
-{
-    (void)vr; (void)valueSizes; (void)values; (void)nValues;
-    return no_such_type(i, nvr, "fmi3GetBinary");
-}
+DY_FMI_NO_VALUES(fmi3GetBinary, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
+                                 size_t valueSizes[], fmi3Binary values[], size_t nValues),
+                 (void)vr; (void)valueSizes; (void)values; (void)nValues)
 
-fmi3Status fmi3SetBinary(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                         const size_t valueSizes[], const fmi3Binary values[], size_t nValues)
-{
-    (void)vr; (void)valueSizes; (void)values; (void)nValues;
-    return no_such_type(i, nvr, "fmi3SetBinary");
-}
+DY_FMI_NO_VALUES(fmi3SetBinary, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
+                                 const size_t valueSizes[], const fmi3Binary values[],
+                                 size_t nValues),
+                 (void)vr; (void)valueSizes; (void)values; (void)nValues)
 
-fmi3Status fmi3GetClock(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                        fmi3Clock values[])
-{
-    (void)vr; (void)values;
-    return no_such_type(i, nvr, "fmi3GetClock");
-}
+DY_FMI_NO_VALUES(fmi3GetClock, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
+                                fmi3Clock values[]), (void)vr; (void)values)
 
-fmi3Status fmi3SetClock(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                        const fmi3Clock values[])
-{
-    (void)vr; (void)values;
-    return no_such_type(i, nvr, "fmi3SetClock");
-}
+DY_FMI_NO_VALUES(fmi3SetClock, (fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
+                                const fmi3Clock values[]), (void)vr; (void)values)
 
-fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance i, fmi3ValueReference vr,
-                                               size_t *n)
-{
-    (void)vr; (void)n;
-    return not_provided(i, "fmi3GetNumberOfVariableDependencies");
-}
+DY_FMI_NOT_PROVIDED(fmi3GetNumberOfVariableDependencies, (fmi3Instance i,
+                                                          fmi3ValueReference vr, size_t *n),
+                    (void)vr; (void)n)
 
-fmi3Status fmi3GetVariableDependencies(fmi3Instance i, fmi3ValueReference dependent,
-                                       size_t elementIndicesOfDependent[],
-                                       fmi3ValueReference independents[],
-                                       size_t elementIndicesOfIndependents[],
-                                       fmi3DependencyKind dependencyKinds[],
-                                       size_t nDependencies)
-{
-    (void)dependent; (void)elementIndicesOfDependent; (void)independents;
-    (void)elementIndicesOfIndependents; (void)dependencyKinds; (void)nDependencies;
-    return not_provided(i, "fmi3GetVariableDependencies");
-}
+DY_FMI_NOT_PROVIDED(fmi3GetVariableDependencies, (fmi3Instance i,
+                                                  fmi3ValueReference dependent,
+                                                  size_t elementIndicesOfDependent[],
+                                                  fmi3ValueReference independents[],
+                                                  size_t elementIndicesOfIndependents[],
+                                                  fmi3DependencyKind dependencyKinds[],
+                                                  size_t nDependencies),
+                    (void)dependent; (void)elementIndicesOfDependent; (void)independents;
+                    (void)elementIndicesOfIndependents; (void)dependencyKinds;
+                    (void)nDependencies)
 
-fmi3Status fmi3GetFMUState(fmi3Instance i, fmi3FMUState *s)
-{
-    (void)s;
-    return not_provided(i, "fmi3GetFMUState");
-}
+DY_FMI_NOT_PROVIDED(fmi3GetFMUState, (fmi3Instance i, fmi3FMUState *s), (void)s)
 
-fmi3Status fmi3SetFMUState(fmi3Instance i, fmi3FMUState s)
-{
-    (void)s;
-    return not_provided(i, "fmi3SetFMUState");
-}
+DY_FMI_NOT_PROVIDED(fmi3SetFMUState, (fmi3Instance i, fmi3FMUState s), (void)s)
 
-fmi3Status fmi3FreeFMUState(fmi3Instance i, fmi3FMUState *s)
-{
-    (void)s;
-    return not_provided(i, "fmi3FreeFMUState");
-}
+DY_FMI_NOT_PROVIDED(fmi3FreeFMUState, (fmi3Instance i, fmi3FMUState *s), (void)s)
 
-fmi3Status fmi3SerializedFMUStateSize(fmi3Instance i, fmi3FMUState s, size_t *size)
-{
-    (void)s; (void)size;
-    return not_provided(i, "fmi3SerializedFMUStateSize");
-}
+DY_FMI_NOT_PROVIDED(fmi3SerializedFMUStateSize, (fmi3Instance i, fmi3FMUState s, size_t *size),
+                    (void)s; (void)size)
 
-fmi3Status fmi3SerializeFMUState(fmi3Instance i, fmi3FMUState s, fmi3Byte bytes[],
-                                 size_t size)
-{
-    (void)s; (void)bytes; (void)size;
-    return not_provided(i, "fmi3SerializeFMUState");
-}
+DY_FMI_NOT_PROVIDED(fmi3SerializeFMUState, (fmi3Instance i, fmi3FMUState s, fmi3Byte bytes[],
+                                            size_t size), (void)s; (void)bytes; (void)size)
 
-fmi3Status fmi3DeserializeFMUState(fmi3Instance i, const fmi3Byte bytes[], size_t size,
-                                   fmi3FMUState *s)
-{
-    (void)bytes; (void)size; (void)s;
-    return not_provided(i, "fmi3DeserializeFMUState");
-}
+DY_FMI_NOT_PROVIDED(fmi3DeserializeFMUState, (fmi3Instance i, const fmi3Byte bytes[],
+                                              size_t size, fmi3FMUState *s),
+                    (void)bytes; (void)size; (void)s)
 
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance i, const fmi3ValueReference unknowns[],
                                         size_t nUnknowns, const fmi3ValueReference knowns[],
@@ -311,89 +251,60 @@ fmi3Status fmi3GetDirectionalDerivative(fmi3Instance i, const fmi3ValueReference
                                          seed, sensitivity)];
 }
 
-fmi3Status fmi3GetAdjointDerivative(fmi3Instance i, const fmi3ValueReference unknowns[],
-                                    size_t nUnknowns, const fmi3ValueReference knowns[],
-                                    size_t nKnowns, const fmi3Float64 seed[], size_t nSeed,
-                                    fmi3Float64 sensitivity[], size_t nSensitivity)
-{
-    (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed;
-    (void)sensitivity; (void)nSensitivity;
-    return not_provided(i, "fmi3GetAdjointDerivative");
-}
+DY_FMI_NOT_PROVIDED(fmi3GetAdjointDerivative, (fmi3Instance i,
+                                               const fmi3ValueReference unknowns[],
+                                               size_t nUnknowns,
+                                               const fmi3ValueReference knowns[],
+                                               size_t nKnowns, const fmi3Float64 seed[],
+                                               size_t nSeed, fmi3Float64 sensitivity[],
+                                               size_t nSensitivity),
+                    (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed;
+                    (void)nSeed; (void)sensitivity; (void)nSensitivity)
 
-fmi3Status fmi3EnterConfigurationMode(fmi3Instance i)
-{
-    return not_provided(i, "fmi3EnterConfigurationMode");
-}
+DY_FMI_NOT_PROVIDED(fmi3EnterConfigurationMode, (fmi3Instance i), (void)0)
 
-fmi3Status fmi3ExitConfigurationMode(fmi3Instance i)
-{
-    return not_provided(i, "fmi3ExitConfigurationMode");
-}
+DY_FMI_NOT_PROVIDED(fmi3ExitConfigurationMode, (fmi3Instance i), (void)0)
 
 /* The clock functions: the model description declares no clocks. */
-fmi3Status fmi3GetIntervalDecimal(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                  fmi3Float64 intervals[], fmi3IntervalQualifier qualifiers[])
-{
-    (void)vr; (void)intervals; (void)qualifiers;
-    return no_such_type(i, nvr, "fmi3GetIntervalDecimal");
-}
+DY_FMI_NO_VALUES(fmi3GetIntervalDecimal, (fmi3Instance i, const fmi3ValueReference vr[],
+                                          size_t nvr, fmi3Float64 intervals[],
+                                          fmi3IntervalQualifier qualifiers[]),
+                 (void)vr; (void)intervals; (void)qualifiers)
 
-fmi3Status fmi3GetIntervalFraction(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                   fmi3UInt64 counters[], fmi3UInt64 resolutions[],
-                                   fmi3IntervalQualifier qualifiers[])
-{
-    (void)vr; (void)counters; (void)resolutions; (void)qualifiers;
-    return no_such_type(i, nvr, "fmi3GetIntervalFraction");
-}
+DY_FMI_NO_VALUES(fmi3GetIntervalFraction, (fmi3Instance i, const fmi3ValueReference vr[],
+                                           size_t nvr, fmi3UInt64 counters[],
+                                           fmi3UInt64 resolutions[],
+                                           fmi3IntervalQualifier qualifiers[]),
+                 (void)vr; (void)counters; (void)resolutions; (void)qualifiers)
 
-fmi3Status fmi3GetShiftDecimal(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                               fmi3Float64 shifts[])
-{
-    (void)vr; (void)shifts;
-    return no_such_type(i, nvr, "fmi3GetShiftDecimal");
-}
+DY_FMI_NO_VALUES(fmi3GetShiftDecimal, (fmi3Instance i, const fmi3ValueReference vr[],
+                                       size_t nvr, fmi3Float64 shifts[]),
+                 (void)vr; (void)shifts)
 
-fmi3Status fmi3GetShiftFraction(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                fmi3UInt64 counters[], fmi3UInt64 resolutions[])
-{
-    (void)vr; (void)counters; (void)resolutions;
-    return no_such_type(i, nvr, "fmi3GetShiftFraction");
-}
+DY_FMI_NO_VALUES(fmi3GetShiftFraction, (fmi3Instance i, const fmi3ValueReference vr[],
+                                        size_t nvr, fmi3UInt64 counters[],
+                                        fmi3UInt64 resolutions[]),
+                 (void)vr; (void)counters; (void)resolutions)
 
-fmi3Status fmi3SetIntervalDecimal(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                  const fmi3Float64 intervals[])
-{
-    (void)vr; (void)intervals;
-    return no_such_type(i, nvr, "fmi3SetIntervalDecimal");
-}
+DY_FMI_NO_VALUES(fmi3SetIntervalDecimal, (fmi3Instance i, const fmi3ValueReference vr[],
+                                          size_t nvr, const fmi3Float64 intervals[]),
+                 (void)vr; (void)intervals)
 
-fmi3Status fmi3SetIntervalFraction(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                   const fmi3UInt64 counters[],
-                                   const fmi3UInt64 resolutions[])
-{
-    (void)vr; (void)counters; (void)resolutions;
-    return no_such_type(i, nvr, "fmi3SetIntervalFraction");
-}
+DY_FMI_NO_VALUES(fmi3SetIntervalFraction, (fmi3Instance i, const fmi3ValueReference vr[],
+                                           size_t nvr, const fmi3UInt64 counters[],
+                                           const fmi3UInt64 resolutions[]),
+                 (void)vr; (void)counters; (void)resolutions)
 
-fmi3Status fmi3SetShiftDecimal(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                               const fmi3Float64 shifts[])
-{
-    (void)vr; (void)shifts;
-    return no_such_type(i, nvr, "fmi3SetShiftDecimal");
-}
+DY_FMI_NO_VALUES(fmi3SetShiftDecimal, (fmi3Instance i, const fmi3ValueReference vr[],
+                                       size_t nvr, const fmi3Float64 shifts[]),
+                 (void)vr; (void)shifts)
 
-fmi3Status fmi3SetShiftFraction(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
-                                const fmi3UInt64 counters[], const fmi3UInt64 resolutions[])
-{
-    (void)vr; (void)counters; (void)resolutions;
-    return no_such_type(i, nvr, "fmi3SetShiftFraction");
-}
+DY_FMI_NO_VALUES(fmi3SetShiftFraction, (fmi3Instance i, const fmi3ValueReference vr[],
+                                        size_t nvr, const fmi3UInt64 counters[],
+                                        const fmi3UInt64 resolutions[]),
+                 (void)vr; (void)counters; (void)resolutions)
 
-fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance i)
-{
-    return not_provided(i, "fmi3EvaluateDiscreteStates");
-}
+DY_FMI_NOT_PROVIDED(fmi3EvaluateDiscreteStates, (fmi3Instance i), (void)0)
 
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance i, fmi3Boolean *discreteStatesNeedUpdate,
                                     fmi3Boolean *terminateSimulation,
@@ -484,18 +395,13 @@ fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance i, size_t *n)
 
 /* ---- Co-Simulation -------------------------------------------------- */
 
-fmi3Status fmi3EnterStepMode(fmi3Instance i)
-{
-    return not_provided(i, "fmi3EnterStepMode"); /* no event mode: always in step mode */
-}
+/* no event mode: always in step mode */
+DY_FMI_NOT_PROVIDED(fmi3EnterStepMode, (fmi3Instance i), (void)0)
 
-fmi3Status fmi3GetOutputDerivatives(fmi3Instance i, const fmi3ValueReference vr[],
-                                    size_t nvr, const fmi3Int32 orders[],
-                                    fmi3Float64 values[], size_t nValues)
-{
-    (void)vr; (void)nvr; (void)orders; (void)values; (void)nValues;
-    return not_provided(i, "fmi3GetOutputDerivatives");
-}
+DY_FMI_NOT_PROVIDED(fmi3GetOutputDerivatives, (fmi3Instance i, const fmi3ValueReference vr[],
+                                               size_t nvr, const fmi3Int32 orders[],
+                                               fmi3Float64 values[], size_t nValues),
+                    (void)vr; (void)nvr; (void)orders; (void)values; (void)nValues)
 
 fmi3Status fmi3DoStep(fmi3Instance i, fmi3Float64 currentCommunicationPoint,
                       fmi3Float64 communicationStepSize,
@@ -515,9 +421,7 @@ fmi3Status fmi3DoStep(fmi3Instance i, fmi3Float64 currentCommunicationPoint,
     return fmi3OK;
 }
 
-fmi3Status fmi3ActivateModelPartition(fmi3Instance i, fmi3ValueReference clockReference,
-                                      fmi3Float64 activationTime)
-{
-    (void)clockReference; (void)activationTime;
-    return not_provided(i, "fmi3ActivateModelPartition");
-}
+DY_FMI_NOT_PROVIDED(fmi3ActivateModelPartition, (fmi3Instance i,
+                                                 fmi3ValueReference clockReference,
+                                                 fmi3Float64 activationTime),
+                    (void)clockReference; (void)activationTime)

@@ -9,7 +9,7 @@
 #include "dy_fmu.h"
 
 /* Rounds of actions at one instant before the instant counts as chattering
- * (as in the simulation driver, dy_cvode_main.c). */
+ * (as in the simulation driver, dy_ode.c). */
 #define MAX_EVENT_ROUNDS 100
 /* A sample this close to t (in base periods) is due at t. */
 #define SAMPLE_COINCIDENCE 1e-9
@@ -191,7 +191,7 @@ dy_fmu_status dy_fmu_initialize(dy_fmu *f)
     for (k = 0; k < m->n_events; ++k) {
         f->g_scale[k] = 0.0;
         /* a condition that holds at the start does not fire, nor one on its
-         * boundary (as the root finding of dy_cvode_main.c skips t = 0) */
+         * boundary (as the simulation's root finding skips t = 0) */
         f->holds[k] = (unsigned char)(stands(f, k, f->g[k]) != NOT_HOLDING);
         f->fired_time[k] = m->event_timed[k] && f->times[k] <= f->t ? f->times[k] : -INFINITY;
     }
@@ -720,4 +720,21 @@ dy_fmu_status dy_fmu_do_step(dy_fmu *f, double t, double h, int *terminated)
         return DY_FMU_ERROR;
     f->terminated = *terminated;
     return DY_FMU_OK;
+}
+
+dy_fmu_status dy_fmu_not_provided(const dy_fmu *f, const char *function)
+{
+    if (f != NULL)
+        dy_fmu_error(f, "%s is not provided by this FMU", function);
+    return DY_FMU_ERROR;
+}
+
+dy_fmu_status dy_fmu_no_values(const dy_fmu *f, size_t n, const char *function,
+                               const char *real_type)
+{
+    if (f == NULL)
+        return DY_FMU_ERROR;
+    if (n == 0)
+        return DY_FMU_OK;
+    return dy_fmu_error(f, "%s: %s has only %s variables", function, f->m->name, real_type);
 }

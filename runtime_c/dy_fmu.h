@@ -3,10 +3,11 @@
  * version. Variables are read and set by the value references of the one
  * storage layout (dy_variable); derivatives, recorded columns and indicators
  * are computed when asked for, from the instance's t, x, p and d; events fire
- * as in the simulation driver (dy_cvode_main.c): when their conditions start
+ * as in the simulation driver (dy_ode.c): when their conditions start
  * to hold, a timed one at its instant, the sampled states at each tick.
  *
- * Co-simulation (dy_fmu_step) integrates with CVODE through dy_sundials.h.
+ * Co-simulation (dy_fmu_step) integrates on the simulation's CVODE stepper
+ * (dy_ode.h).
  */
 #ifndef DY_FMU_H
 #define DY_FMU_H
@@ -150,5 +151,29 @@ dy_fmu_status dy_fmu_do_step(dy_fmu *f, double t, double h, int *terminated);
  * events on the way (dy_fmu_cvode.c); *terminated set when a stop event fired. */
 dy_fmu_status dy_fmu_step(dy_fmu *f, double h, int *terminated);
 void dy_fmu_solver_free(dy_fmu *f);
+
+/* ---- the entry points this FMU does not provide, in either version ----
+ * dy_fmu_not_provided: an error (logged with the function's name unless f is
+ * NULL). dy_fmu_no_values: a getter or setter of a type without variables
+ * (every variable is a real): ok for no values, else an error. */
+dy_fmu_status dy_fmu_not_provided(const dy_fmu *f, const char *function);
+dy_fmu_status dy_fmu_no_values(const dy_fmu *f, size_t n, const char *function,
+                               const char *real_type);
+/* Their FMI functions, one line each: params is the parenthesised parameter
+ * list (the instance named i, the count of values nvr), unused the parameters
+ * they ignore, as (void)a; (void)b. The FMI file defines DY_FMI_STATUS (its
+ * status type), DY_FMI_REAL (its real type's name), STATUS[] and fmu_of. */
+#define DY_FMI_NOT_PROVIDED(name, params, unused)                                  \
+    DY_FMI_STATUS name params                                                      \
+    {                                                                              \
+        unused;                                                                    \
+        return STATUS[dy_fmu_not_provided(fmu_of(i), #name)];                      \
+    }
+#define DY_FMI_NO_VALUES(name, params, unused)                                     \
+    DY_FMI_STATUS name params                                                      \
+    {                                                                              \
+        unused;                                                                    \
+        return STATUS[dy_fmu_no_values(fmu_of(i), nvr, #name, DY_FMI_REAL)];       \
+    }
 
 #endif /* DY_FMU_H */

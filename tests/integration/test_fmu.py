@@ -173,3 +173,28 @@ def test_directional_derivatives_are_the_jacobian(fmu_of):
 def _unzipped(fmu: Path) -> str:
     from fmpy import extract
     return extract(str(fmu))
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_functions_not_provided_are_errors_that_name_themselves(fmi, fmu_of, capfd):
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi3 import FMU3Model
+    fmu = fmu_of(EXAMPLES / "hydraulic" / "p_polynomial.yaml", fmi)
+    description = read_model_description(str(fmu))
+    identifier = description.modelExchange.modelIdentifier
+    kind, real = (FMU2Model, "Real") if fmi == 2 else (FMU3Model, "Float64")
+    guid = description.guid if fmi == 2 else description.instantiationToken
+    model = kind(guid=guid, unzipDirectory=_unzipped(fmu), modelIdentifier=identifier)
+    model.instantiate()
+    get_state, get_integers = ((model.getFMUstate, model.getInteger) if fmi == 2
+                               else (model.getFMUState, model.getInt32))
+    with pytest.raises(FMICallException):
+        get_state()
+    assert get_integers([]) == []  # no values of a type without variables: ok
+    with pytest.raises(FMICallException):
+        get_integers([1])
+    log = capfd.readouterr().out
+    assert f"fmi{fmi}GetFMU{'s' if fmi == 2 else 'S'}tate is not provided by this FMU" in log
+    assert f"fmi{fmi}Get{'Integer' if fmi == 2 else 'Int32'}: " in log
+    assert f"has only {real} variables" in log
+    model.freeInstance()
