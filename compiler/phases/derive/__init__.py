@@ -11,6 +11,7 @@ from dynco.compiler.phases.derive.program import program_blocks
 from dynco.compiler.phases.derive.residual import residual_model
 from dynco.compiler.phases.derive.sparsity import jacobian_code, jacobian_nonzeros, pattern_of
 from dynco.compiler.phases.derive.switching import Switching, frozen_switches, switch_events
+from dynco.compiler.phases.derive.unused import without_unused_assignments
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError
 
@@ -23,6 +24,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     switches = None
     if ode.implicit is not None:
         return residual_model(ode, recorded, column_units(ode, recorded))
+    ode = without_unused_assignments(ode, [e for _, e in recorded])
     if ode.linear_systems or ode.torn_blocks:
         rhs, jacobian, column_block, program = program_blocks(ode, recorded)
         values = None

@@ -38,18 +38,6 @@ def _outputs_in_model_names(model: ir.ModelIR) -> dict[str, sympy.Expr]:
     return {name: exprs[name] for name in model.outputs}
 
 
-def _outputs_used_in_equations(model: ir.ModelIR) -> list[str]:
-    """Top-level outputs that equations or variables read: those are values of the model
-    too, not only CSV columns (a component's outputs always are)."""
-    used: set[str] = set()
-    for eq in model.equations:
-        used |= names_in(eq.lhs) | names_in(eq.rhs)
-    for var in model.variables.values():
-        if var.expr is not None:
-            used |= names_in(var.expr)
-    return [name for name in model.outputs if name in used]
-
-
 def _renamer(prefix: str):
     """A function that puts `prefix` in front of every name in an expression."""
     def rename(expr: sympy.Expr) -> sympy.Expr:
@@ -83,8 +71,7 @@ class _Flattener:
             start = None if var.start is None else rename(var.start)
             self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,
                                                               var.doc, var.loc, start=start)
-        for name in model.outputs.keys() if prefix else _outputs_used_in_equations(model):
-            out = model.outputs[name]
+        for name, out in model.outputs.items():  # values of the model, as columns too
             self.flat.variables[prefix + name] = FlatVariable(
                 prefix + name, rename(out.expr), out.unit, "", out.loc, alias=True)
         for var in port_variables(model.ports, prefix):
