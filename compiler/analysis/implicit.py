@@ -20,6 +20,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 import sympy
 
+from dynco.compiler.analysis.conditions import expression_text
 from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
 from dynco.compiler.ir.system import TornBlock, derivative_symbol
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -125,6 +126,7 @@ class Chain:
         self._evaluators = [self._evaluator(step, names) for step in steps]
         self._names = names
         self._switches: Callable[[np.ndarray], list[float]] | None = None
+        self._conditions: list[sympy.core.relational.Relational] = []
         self._solved_at: np.ndarray | None = None
         """The last known values where every block was solved."""
         self._residuals = [r for step in steps for r in _residuals(step)]
@@ -224,14 +226,21 @@ class Chain:
         return total[rows, :] + 0.0  # no negative zeros in the report
 
     def _on_switch(self, w: np.ndarray) -> bool:
-        """Whether both sides of some condition are equal at `w`."""
+        return bool(self.switches_at(w))
+
+    def switches_at(self, w: np.ndarray) -> list[str]:
+        """The conditions of the switches (if_else, min, max, ...) whose two sides are equal
+        at `w`: the point lies on their switching surfaces."""
         if self._switches is None:
-            conditions = {c for r in self._residuals for c in r.atoms(sympy.core.relational.Relational)}
-            self._switches = self.function([side for c in sorted(conditions, key=str)
+            self._conditions = sorted({c for r in self._residuals
+                                       for c in r.atoms(sympy.core.relational.Relational)},
+                                      key=str)
+            self._switches = self.function([side for c in self._conditions
                                             for side in (c.lhs, c.rhs)])
         sides = np.array(self._switches(w), dtype=float).reshape(-1, 2)
-        return bool(np.any(np.abs(sides[:, 0] - sides[:, 1]) <=
-                           _SWITCH_TOLERANCE * np.abs(sides).max(axis=1, initial=0.0)))
+        on = np.abs(sides[:, 0] - sides[:, 1]) <= \
+            _SWITCH_TOLERANCE * np.abs(sides).max(axis=1, initial=0.0)
+        return [expression_text(c) for c, hit in zip(self._conditions, on) if hit]
 
     def _differences(self, w: np.ndarray, rows: list[int], columns: list[int]) -> np.ndarray:
         known = w[:self.n_known]

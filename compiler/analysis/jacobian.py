@@ -55,6 +55,16 @@ def numeric_jacobians(loop: ClosedLoop, point: dict[sympy.Symbol, float]
     return {"A": total[:n, :m], "B": total[:n, m:], "C": total[n:, :m], "D": total[n:, m:]}
 
 
+def averaged_switches(loop: ClosedLoop, point: dict[sympy.Symbol, float]) -> list[str]:
+    """The switches on whose surface `point` lies, whose two slopes numeric_jacobians
+    averaged (their conditions, as text); none where the loop is explicit (its symbolic
+    derivative takes the branch whose condition holds)."""
+    if not loop.implicit:
+        return []
+    chain = loop.chain
+    return chain.switches_at(chain.values(known_values(loop, point)))
+
+
 def known_values(loop: ClosedLoop, point: dict[sympy.Symbol, float]) -> np.ndarray:
     """The known values of the loop's chain (states, inputs, parameters, time) at `point`."""
     chain = loop.chain

@@ -2,14 +2,14 @@
 the loop is explicit), poles, zeros, gains."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
 import sympy
 
 from dynco.compiler.analysis.equilibrium import Equilibrium
-from dynco.compiler.analysis.jacobian import jacobians, numeric_jacobians
+from dynco.compiler.analysis.jacobian import averaged_switches, jacobians, numeric_jacobians
 from dynco.compiler.analysis.system import ClosedLoop, model_file
 from dynco.dsl.expr import TIME
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -57,6 +57,10 @@ class Linearisation:
     channels: list[Channel]
     name: str = ""
     """The model's name (the python-control system's)."""
+    averaged_switches: list[str] = field(default_factory=list)
+    """The switches on whose surface the operating point lies: their conditions, as text.
+    A, B, C, D take the mean of the slopes on either side there (as the simulation's
+    difference Jacobian does), not either branch's."""
 
     @property
     def stable(self) -> bool:
@@ -109,9 +113,11 @@ def linearise(loop: ClosedLoop, equilibrium: Equilibrium, inputs: list[str] | No
     kept = [i for i in range(len(loop.states)) if i not in equilibrium.drifting]
     states = [loop.states[i].name for i in kept]
     columns, rows = _chosen_inputs(loop, inputs), _chosen_outputs(loop, states, outputs)
+    switches: list[str] = []
     if loop.implicit:
         general = None
         numeric = numeric_jacobians(loop, equilibrium.substitution(loop))
+        switches = averaged_switches(loop, equilibrium.substitution(loop))
     else:
         general = jacobians(loop)
         point = {s: sympy.Float(v, 17) for s, v in equilibrium.substitution(loop).items()}
@@ -135,7 +141,7 @@ def linearise(loop: ClosedLoop, equilibrium: Equilibrium, inputs: list[str] | No
         transmission_zeros=_transmission_zeros(A, B, C, D),
         channels=[_channel(A, B[:, [j]], C[[i], :], D[i, j], out, inp, poles)
                   for i, out in enumerate(output_names) for j, inp in enumerate(input_names)],
-        name=loop.ode.name)
+        name=loop.ode.name, averaged_switches=switches)
 
 
 def _chosen_inputs(loop: ClosedLoop, names: list[str] | None) -> list[int]:

@@ -82,7 +82,9 @@ def _linearisation_json(lin: Linearisation) -> dict:
         "symbolic": {k: _symbolic(m) for k, m in lin.symbolic.items()} if lin.symbolic else None,
         "poles": _complex_list(lin.poles), "stable": lin.stable,
         "transmission_zeros": _complex_list(lin.transmission_zeros),
-        "channels": [_channel_json(c) for c in lin.channels]}
+        "channels": [_channel_json(c) for c in lin.channels],
+        "on_switch_surface": bool(lin.averaged_switches),
+        "averaged_switches": lin.averaged_switches}
 
 
 def _channel_json(channel: Channel) -> dict:
@@ -188,6 +190,9 @@ def _linearisation_text(lin: Linearisation) -> list[str]:
              f"[{', '.join(lin.inputs) or 'none'}], outputs [{', '.join(lin.outputs) or 'none'}]"]
     lines += _matrix_text("A", lin.A, lin.states) + _matrix_text("B", lin.B, lin.states)
     lines += _matrix_text("C", lin.C, lin.outputs) + _matrix_text("D", lin.D, lin.outputs)
+    if lin.averaged_switches:
+        lines += ["  the operating point lies on a switch surface: A, B, C, D take the mean of "
+                  "the slopes", "  on either side of " + ", ".join(lin.averaged_switches)]
     if lin.symbolic:
         lines.append("  symbolic entries (nonzero):")
         for key, matrix in lin.symbolic.items():

@@ -116,7 +116,8 @@ def test_json_report_follows_the_schema(capsys):
                          "linearisation", "stability_limit", "auto_lyapunov", "regressor"}
     lin = data["linearisation"]
     assert set(lin) == {"states", "inputs", "outputs", "A", "B", "C", "D", "symbolic", "poles",
-                        "stable", "transmission_zeros", "channels"}
+                        "stable", "transmission_zeros", "channels", "on_switch_surface",
+                        "averaged_switches"}
     assert np.array(lin["A"]).shape == (3, 3) and np.array(lin["B"]).shape == (3, 1)
     assert all(len(p) == 2 for p in lin["poles"])
     assert set(lin["channels"][0]) == {"output", "input", "gain", "zeros", "poles", "numerator",
