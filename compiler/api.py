@@ -14,9 +14,10 @@ from dynco.compiler import cache
 from dynco.compiler.build import build_executable, build_library
 from dynco.compiler.progress import heartbeat
 from dynco.compiler.timings import Timings, timed
+from dynco.dsl.ir.solvers import METHODS
 from dynco.dsl.source import DyncoError, SourceLoc
 
-TARGET = "simulation"
+TARGET = cache.SIMULATION
 LIBRARY_TARGET = "library"
 Progress = Callable[[str], None]
 
@@ -116,16 +117,23 @@ def build_model(model, progress: Progress | None = None, library: bool = False,
     with heartbeat(progress, f"compiling {code.stem}"), timed(timings, "gcc"):
         built = build(code.stem, code.files, code.runtime)
     if model_ir.sources and isinstance(model, (str, os.PathLike)):
-        cache.record(model, target, model_ir.sources, model_ir.resolutions, built, warnings)
+        cache.record(model, target, model_ir.sources, model_ir.resolutions, built, warnings,
+                     (products.system.name, products.system.signal_units))
     return built
 
 
 def run_arguments(stop_time: float | None = None, params: dict | None = None,
                   rtol: float | None = None, atol: float | None = None,
                   output_interval: float | None = None, outputs_only: bool = False,
-                  max_rows: int | None = None, linear_solver: str | None = None) -> list[str]:
+                  max_rows: int | None = None, linear_solver: str | None = None,
+                  solver: str | None = None) -> list[str]:
     """Command-line flags of the simulation executable for these settings."""
     args: list[str] = ["--outputs-only"] if outputs_only else []
+    if solver is not None:
+        if solver not in METHODS:
+            raise DyncoError(f"--solver must be {', '.join(METHODS[:-1])} or {METHODS[-1]}, "
+                             f"got {solver!r}", SourceLoc("simulate"))
+        args.append(f"--{solver}")
     if linear_solver is not None:
         args += ["--linear-solver", linear_solver]
     if max_rows is not None:
@@ -144,11 +152,11 @@ def simulate_to_file(model, output: str | Path, stop_time: float | None = None,
                      atol: float | None = None, output_interval: float | None = None,
                      progress: Progress | None = None, outputs_only: bool = False,
                      max_rows: int | None = None, linear_solver: str | None = None,
-                     timings: Timings | None = None) -> None:
+                     timings: Timings | None = None, solver: str | None = None) -> None:
     """Build (or reuse) the executable and run it, writing the CSV to `output`."""
     executable = build_model(model, progress, timings=timings)
     args = run_arguments(stop_time, params, rtol, atol, output_interval, outputs_only,
-                         max_rows, linear_solver)
+                         max_rows, linear_solver, solver)
     with timed(timings, "run"):
         done = subprocess.run([str(executable), *args, "--output", str(output)],
                               capture_output=True, text=True)
@@ -173,23 +181,24 @@ def simulate(model, stop_time: float | None = None, params: dict | None = None,
              rtol: float | None = None, atol: float | None = None,
              output_interval: float | None = None, output: str | Path | None = None,
              progress: Progress | None = None, outputs_only: bool = False,
-             max_rows: int | None = None, linear_solver: str | None = None
-             ) -> SimulationResult:
+             max_rows: int | None = None, linear_solver: str | None = None,
+             solver: str | None = None) -> SimulationResult:
     """Simulate and read the result; on a solver failure the exception holds the rows so far.
     `outputs_only` writes just the model's outputs, not every state and variable; a run
     writing more than `max_rows` rows (default 10^7) is refused before it starts;
-    `linear_solver` ("auto", "dense", "band", "klu") overrides the model's experiment.
+    `linear_solver` ("auto", "dense", "band", "klu") and `solver` ("bdf", "adams", "erk",
+    "auto") override the model's experiment.
     Without `output` the run is in this process, through the model's shared library."""
     if output is None:
         result = _simulate_in_process(model, stop_time, params, rtol, atol, output_interval,
-                                      progress, outputs_only, max_rows, linear_solver)
+                                      progress, outputs_only, max_rows, linear_solver, solver)
         result.model = model
         return result
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(output) if output else Path(tmp) / "result.csv"
         try:
             simulate_to_file(model, csv, stop_time, params, rtol, atol, output_interval,
-                             progress, outputs_only, max_rows, linear_solver)
+                             progress, outputs_only, max_rows, linear_solver, solver=solver)
         except SimulationFailed as exc:
             exc.partial = read_csv(csv) if csv.is_file() and csv.stat().st_size else None
             raise
@@ -216,11 +225,11 @@ def parameter_slots(lib, params: dict | None) -> dict[int, float]:
 
 
 def _simulate_in_process(model, stop_time, params, rtol, atol, output_interval, progress,
-                         outputs_only, max_rows, linear_solver) -> SimulationResult:
+                         outputs_only, max_rows, linear_solver, solver) -> SimulationResult:
     lib = load_library(model, progress)
     p = lib.parameters(parameter_slots(lib, params))
     options = lib.options(stop_time, rtol, atol, output_interval, outputs_only, max_rows,
-                          linear_solver)
+                          linear_solver, solver)
     if isinstance(options, str):
         check_status(EXIT_USAGE, options, "simulate")
     run = lib.run(options, p)

@@ -18,6 +18,9 @@ from dynco.compiler.build import PACKAGE_ROOT, cache_root, file_digest, runtime_
 from dynco.compiler.scratch import release, scratch_dir
 from dynco.dsl.resolve import Resolution
 
+SIMULATION = "simulation"
+"""The target of the simulation executable's entries (compiler/api.py)."""
+
 
 def lookup(model_path: str | Path, target: str) -> Path | None:
     """The executable built from this model file and its includes, if still valid."""
@@ -46,23 +49,47 @@ def lookup(model_path: str | Path, target: str) -> Path | None:
 
 def recorded_warnings(model_path: str | Path, target: str) -> list[str]:
     """The warnings the build of the entry printed (rendered), for a hit to print again."""
-    try:
-        warnings = json.loads(_entry(model_path, target).read_text()).get("warnings", [])
-    except (OSError, ValueError, AttributeError):
-        return []
+    warnings = _recorded(model_path, target, "warnings")
     return [w for w in warnings if isinstance(w, str)] if isinstance(warnings, list) else []
+
+
+def recorded_signals(model_path: str | Path, target: str
+                     ) -> tuple[str, dict[str, str | None]] | None:
+    """The model's name and the declared unit of every recorded signal, as the entry's
+    build found them (what a plot labels), or None; None too when the entry is out of
+    date."""
+    if lookup(model_path, target) is None:
+        return None
+    signals = _recorded(model_path, target, "signals")
+    try:
+        name, units = signals["name"], signals["units"]
+    except (TypeError, KeyError):
+        return None
+    if not isinstance(name, str) or not isinstance(units, dict):
+        return None
+    return name, units
+
+
+def _recorded(model_path: str | Path, target: str, key: str):
+    try:
+        return json.loads(_entry(model_path, target).read_text()).get(key)
+    except (OSError, ValueError, AttributeError):
+        return None
 
 
 def record(model_path: str | Path, target: str, sources: tuple[str, ...],
            resolutions: tuple[Resolution, ...], executable: Path,
-           warnings: tuple[str, ...] = ()) -> None:
-    """Remember the executable of this model file, and the (rendered) warnings its
-    build printed, which every hit prints again."""
+           warnings: tuple[str, ...] = (),
+           signals: tuple[str, dict[str, str | None]] | None = None) -> None:
+    """Remember the executable of this model file, the (rendered) warnings its build
+    printed, which every hit prints again, and `signals` (recorded_signals)."""
     entry = _entry(model_path, target)
     entry.parent.mkdir(parents=True, exist_ok=True)
     data = {"toolchain": _running_toolchain(), "executable": str(executable),
             "sources": {str(Path(s).resolve()): file_digest(s) for s in sources},
             "resolutions": [list(r) for r in resolutions], "warnings": list(warnings)}
+    if signals is not None:
+        data["signals"] = {"name": signals[0], "units": signals[1]}
     tmp = entry.with_suffix(f".{os.getpid()}.tmp")
     tmp.write_text(json.dumps(data))
     os.replace(tmp, entry)

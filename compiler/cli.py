@@ -8,7 +8,7 @@ from pathlib import Path
 from dynco.compiler.numbers import decimal_number
 from dynco.compiler.targets.embedded.cli import add_embedded_arguments, build_embedded_command
 from dynco.compiler.targets.fmu.cli import add_fmu_arguments, build_fmu_command
-from dynco.dsl.ir.solvers import LINEAR_SOLVERS
+from dynco.dsl.ir.solvers import LINEAR_SOLVERS, METHODS
 from dynco.dsl.source import DyncoError, SourceLoc
 
 EXIT_USER_ERROR = 2
@@ -73,6 +73,8 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--linear-solver", choices=LINEAR_SOLVERS,
                      help="the Newton iteration's linear solver (default: the experiment's, "
                      "else auto: by size and sparsity)")
+    sim.add_argument("--solver", choices=METHODS,
+                     help="the integrator (default: the experiment's solver)")
     sim.set_defaults(run=_simulate)
 
     analyze = sub.add_parser("analyze", help="operating point, linearisation, stability limits, "
@@ -133,6 +135,8 @@ def _sweep_parser(sub) -> argparse.ArgumentParser:
     sweep.add_argument("--seed", type=int, help="of the random samples")
     for flag in ("--stop-time", "--rtol", "--atol", "--output-interval"):
         sweep.add_argument(flag, type=decimal_number)
+    sweep.add_argument("--solver", choices=METHODS,
+                       help="the integrator (default: the experiment's solver)")
     sweep.add_argument("--output", type=Path, metavar="FILE.csv|FILE.parquet",
                        help="the table (default: <model>-sweep.csv)")
     where = sweep.add_mutually_exclusive_group()
@@ -154,7 +158,7 @@ def _sweep(args) -> int:
                   distribution=args.distribution, seed=args.seed, stop_time=args.stop_time,
                   rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
                   workers=args.workers, scheduler=args.scheduler, keep_runs=args.keep_runs,
-                  output=output, progress=True)
+                  output=output, progress=True, solver=args.solver)
     failed = failures(table)
     for line in failed:
         _progress(f"failed: {line}")
@@ -245,7 +249,7 @@ def _simulate(args) -> int:
                      rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
                      progress=_progress, outputs_only=args.outputs_only,
                      max_rows=args.max_rows, linear_solver=args.linear_solver,
-                     timings=timings)
+                     timings=timings, solver=args.solver)
     _print_timings(timings)
     _progress(f"wrote {output}")
     if args.plot:

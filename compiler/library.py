@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from dynco.dsl.ir.solvers import LINEAR_SOLVERS, METHODS
+
 MESSAGE_SIZE = 4096
-LINEAR_SOLVERS = ("auto", "dense", "band", "klu")
 """dy_linear_solver's order (runtime_c/dy_driver.h)."""
 EVENT_ROW_MARGIN = 64
 """Rows reserved beyond the grid for a model with events (two per event); a run that
@@ -81,7 +82,8 @@ class Library:
             return slot if slot >= 0 else self._message.value.decode().strip()
 
     def options(self, stop_time=None, rtol=None, atol=None, output_interval=None,
-                outputs_only=False, max_rows=None, linear_solver=None) -> _Options | str:
+                outputs_only=False, max_rows=None, linear_solver=None, solver=None
+                ) -> _Options | str:
         """The model's settings with these replaced (None: the model's), or the message why
         they cannot be."""
         o = _Options.from_buffer_copy(self._defaults)
@@ -90,6 +92,11 @@ class Library:
                 return (f"dynco: --linear-solver must be {', '.join(LINEAR_SOLVERS[:-1])} or "
                         f"{LINEAR_SOLVERS[-1]}, got {linear_solver!r}")
             o.linear_solver = LINEAR_SOLVERS.index(linear_solver)
+        if solver is not None:
+            if solver not in METHODS:
+                return f"dynco: --solver must be {', '.join(METHODS[:-1])} or {METHODS[-1]}, " \
+                       f"got {solver!r}"
+            o.method = METHODS.index(solver)
         for field, value in (("stop_time", stop_time), ("rtol", rtol), ("atol", atol),
                              ("output_interval", output_interval)):
             if value is not None:

@@ -2,6 +2,7 @@
 group of overlaid signals, axes labelled with the model's units, time in s, min or h."""
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -127,7 +128,13 @@ def _distinct(result: SimulationResult, names: list[str]) -> list[str]:
 
 def model_signals(model) -> tuple[str, dict[str, str | None]]:
     """The model's name and the declared unit of every recorded signal (a file or a
-    dsl.Model, read through the structure phase)."""
+    dsl.Model): as the cache entry of its simulation build recorded them, else read
+    through the structure phase."""
+    if isinstance(model, (str, os.PathLike)):
+        from dynco.compiler import cache
+        recorded = cache.recorded_signals(model, cache.SIMULATION)
+        if recorded is not None:
+            return recorded
     from dynco.compiler.pipeline import run
     system = run(model, through="structure").system
     return system.name, system.signal_units

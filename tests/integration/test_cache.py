@@ -76,3 +76,27 @@ def test_a_cache_hit_prints_the_warnings_of_the_build(write_model):
     assert [r.stdout.strip() for r in runs] == ["True", "False"]  # built, then a hit
     for done in runs:
         assert done.stderr.count(warning) == 1, done.stderr
+
+
+def test_simulate_with_a_plot_from_the_cache_imports_no_sympy(write_model, tmp_path):
+    """The plot's title and unit labels come from the cache entry on a hit: the second
+    `dynco simulate --plot` reads no model (no sympy), and labels the axes as the first."""
+    import subprocess
+    import sys
+    path = write_model(LOOP)
+    code = ("import sys; from dynco.compiler.cli import main; "
+            f"main(['simulate', {str(path)!r}, '--output', {str(tmp_path / 'r.csv')!r}, "
+            f"'--plot', sys.argv[1]]); print('sympy' in sys.modules)")
+    runs = [subprocess.run([sys.executable, "-c", code, str(tmp_path / f"{k}.png")],
+                           capture_output=True, text=True) for k in range(2)]
+    assert [r.returncode for r in runs] == [0, 0], runs[-1].stderr
+    assert [r.stdout.strip() for r in runs] == ["True", "False"]  # built, then a hit
+    assert (tmp_path / "0.png").read_bytes() == (tmp_path / "1.png").read_bytes()
+
+
+def test_the_cache_entry_holds_the_name_and_units(write_model):
+    from dynco.compiler import cache
+    path = write_model(LOOP)
+    simulate(path, output=path.with_suffix(".csv"))
+    name, units = cache.recorded_signals(path, cache.SIMULATION)
+    assert name == "Loop" and units["y"] == "m" and units["ctrl.u"] == "m"

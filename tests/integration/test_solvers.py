@@ -160,3 +160,35 @@ def test_auto_switches_to_bdf_when_the_model_turns_stiff(tmp_path, rtol, first):
                     atol=1e-14, t_eval=res.time)
     np.testing.assert_allclose(res.y1, ref.y[0], rtol=float(rtol) * 1e3)
     np.testing.assert_allclose(res.y3, ref.y[2], rtol=float(rtol) * 1e3, atol=1e-9)
+
+
+@pytest.mark.parametrize("in_process", [True, False], ids=["library", "executable"])
+def test_solver_argument_overrides_the_experiment(write_model, tmp_path, in_process):
+    """The stiff Van der Pol model written for Adams: solver="adams" is its own run to the
+    bit, solver="bdf" another method's, which matches Radau."""
+    from dynco.compiler.api import simulate
+    path = write_model(VAN_DER_POL.replace("solver: auto", "solver: adams"))
+    output = None if in_process else tmp_path / "r.csv"
+    adams = simulate(path, output=output, stop_time=300)
+    assert np.array_equal(simulate(path, output=output, stop_time=300, solver="adams").x,
+                          adams.x)
+    res = simulate(path, output=output, stop_time=300, solver="bdf")
+    assert not np.array_equal(res.x, adams.x)
+    mu = 1000.0
+    ref = solve_ivp(lambda t, z: [z[1], mu * (1 - z[0] ** 2) * z[1] - z[0]], (0, 300),
+                    [2.0, 0.0], method="Radau", rtol=1e-9, atol=1e-11, t_eval=res.time)
+    np.testing.assert_allclose(res.x, ref.y[0], atol=2e-3)
+
+
+def test_solver_flag_of_simulate_and_a_bad_name(write_model, tmp_path, capsys):
+    from dynco.compiler.api import simulate
+    from dynco.compiler.cli import main
+    from dynco.dsl.source import DyncoError
+    path = write_model(VAN_DER_POL.replace("solver: auto", "solver: adams"))
+    out = tmp_path / "v.csv"
+    assert main(["simulate", str(path), "--stop-time", "300", "--solver", "bdf",
+                 "--output", str(out)]) == 0
+    assert read_csv(out).time[-1] == pytest.approx(300)
+    for output in (None, tmp_path / "r.csv"):
+        with pytest.raises(DyncoError, match="--solver must be bdf, adams, erk or auto"):
+            simulate(path, output=output, solver="radau")
