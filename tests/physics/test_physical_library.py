@@ -210,23 +210,31 @@ def test_inertia_spring_damper_rings_down_as_the_closed_form(write_model):
     np.testing.assert_allclose(res["k.tau"], c * phi, atol=1e-7)  # tau = c*phi_rel
 
 
+def _torque_through_a_gear(write_model, n: float, tau: float, J_load: float,
+                           J_drive: float | None = None):
+    """Torque tau -> [inertia `i1` of J_drive] -> gear `g` (ratio n) -> inertia `load`."""
+    parts = ["drive: {model: library/rotational/torque}"]
+    path = ["T -> drive.tau"]
+    if J_drive is None:
+        path.append("drive.flange -- g.flange_a")
+    else:
+        parts.append(f"i1: {{model: library/rotational/inertia, parameters: {{J: {J_drive}}}}}")
+        path += ["drive.flange -- i1.flange_a", "i1.flange_b -- g.flange_a"]
+    parts += [f"g: {{model: library/rotational/ideal_gear, parameters: {{ratio: {n}}}}}",
+              f"load: {{model: library/rotational/inertia, parameters: {{J: {J_load}}}}}"]
+    path.append("g.flange_b -- load.flange_a")
+    components = "".join(f"\n  {part}" for part in parts)
+    connect = "".join(f"\n  - {line}" for line in path)
+    return simulate(write_model(
+        f"model: Geared\nparameters:\n  T: {{value: {tau}, unit: N*m}}\n"
+        f"components:{components}\nconnect:{connect}\n"
+        f"experiment: {{stop_time: 2, output_interval: 0.1, {TIGHT}}}\n"))
+
+
 def test_torque_on_a_geared_inertia_reflects_the_ratio(write_model):
     """Torque -> gear (ratio n) -> inertia J: J w' = n*tau, w = der(phi) of the load."""
     n, J, tau = 4.0, 2.0, 3.0
-    res = simulate(write_model(f"""
-    model: Geared
-    parameters:
-      T: {{value: {tau}, unit: N*m}}
-    components:
-      drive: {{model: library/rotational/torque}}
-      g: {{model: library/rotational/ideal_gear, parameters: {{ratio: {n}}}}}
-      load: {{model: library/rotational/inertia, parameters: {{J: {J}}}}}
-    connect:
-      - T -> drive.tau
-      - drive.flange -- g.flange_a
-      - g.flange_b -- load.flange_a
-    experiment: {{stop_time: 2, output_interval: 0.1, {TIGHT}}}
-    """))
+    res = _torque_through_a_gear(write_model, n, tau, J)
     np.testing.assert_allclose(res["load.w"], n * tau / J * res.time, rtol=1e-9, atol=1e-12)
 
 
@@ -234,25 +242,10 @@ def test_rigidly_coupled_inertias_through_a_gear_by_index_reduction(write_model)
     """Torque on J1, gear (ratio n), J2: one degree of freedom after index reduction,
     (J1 + J2/n^2) w1' = tau and w2 = w1/n (flange_a.phi = n*flange_b.phi)."""
     n, J1, J2, tau = 3.0, 1.0, 2.0, 1.5
-    res = simulate(write_model(f"""
-    model: RigidGear
-    parameters:
-      T: {{value: {tau}, unit: N*m}}
-    components:
-      drive: {{model: library/rotational/torque}}
-      i1: {{model: library/rotational/inertia, parameters: {{J: {J1}}}}}
-      g: {{model: library/rotational/ideal_gear, parameters: {{ratio: {n}}}}}
-      i2: {{model: library/rotational/inertia, parameters: {{J: {J2}}}}}
-    connect:
-      - T -> drive.tau
-      - drive.flange -- i1.flange_a
-      - i1.flange_b -- g.flange_a
-      - g.flange_b -- i2.flange_a
-    experiment: {{stop_time: 2, output_interval: 0.1, {TIGHT}}}
-    """))
+    res = _torque_through_a_gear(write_model, n, tau, J2, J_drive=J1)
     w1 = tau / (J1 + J2 / n ** 2) * res.time
     np.testing.assert_allclose(res["i1.w"], w1, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(res["i2.w"], w1 / n, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(res["load.w"], w1 / n, rtol=1e-9, atol=1e-12)
 
 
 def test_force_on_a_damped_mass_with_a_position_sensor(write_model):
