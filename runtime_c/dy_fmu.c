@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dy_driver.h"
+#include "dy_events.h"
 #include "dy_fmu.h"
 
 /* Rounds of actions at one instant before the instant counts as chattering
@@ -325,14 +326,8 @@ void dy_fmu_set_states(dy_fmu *f, const double *x)
 
 void dy_fmu_indicators(dy_fmu *f, double *g)
 {
-    const dy_model *m = f->m;
-    int k;
-    if (m->n_events == 0)
-        return;
-    m->event_indicators(f->t, f->x, f->p, f->d, g);
-    for (k = 0; k < m->n_events; ++k)
-        if (m->event_timed[k])
-            g[k] = 1.0;
+    if (f->m->n_events > 0)
+        dy_events_roots(f->m, f->t, f->x, f->p, f->d, g);
 }
 
 /* The slot of vr's variable if it is of this kind, else -1 (logged). */

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "dy_events.h"
 #include "dy_ode.h"
 
 /* ---- callbacks every integrator takes -------------------------------- */
@@ -27,12 +28,7 @@ int dy_ode_rhs(sunrealtype t, N_Vector x, N_Vector xdot, void *user)
 static int event_roots(sunrealtype t, N_Vector x, sunrealtype *g, void *user)
 {
     dy_callbacks *rs = user;
-    const dy_model *m = rs->m;
-    int k;
-    m->event_indicators(t, NV_DATA_S(x), rs->p, rs->d, g);
-    for (k = 0; k < m->n_events; ++k)
-        if (m->event_timed[k])
-            g[k] = 1.0;
+    dy_events_roots(rs->m, t, NV_DATA_S(x), rs->p, rs->d, g);
     return 0;
 }
 
