@@ -8,6 +8,7 @@ import pytest
 from dynco.compiler.api import SimulationFailed, simulate
 from dynco.compiler.cli import main
 from dynco.compiler.sweeps import failures, sweep
+from dynco.dsl.source import DyncoError
 from tests.conftest import EXAMPLES
 
 P_LOOP = EXAMPLES / "hydraulic/p_polynomial.yaml"
@@ -132,3 +133,13 @@ def test_random_samples_are_runs_of_those_values():
     assert table["ctrl.P"].nunique() == 4
     pd.testing.assert_frame_equal(table.iloc[:, 1:-1], _one_by_one(table, ["ctrl.P"]),
                                   check_exact=True)
+
+
+def test_a_sweep_runs_on_the_solver_asked_for(tmp_path):
+    """solver="erk": each run is simulate's on ERK to the bit, not the experiment's BDF."""
+    table = sweep(P_LOOP, {"ctrl.P": [2e-3]}, stop_time=STOP, workers=1, solver="erk")
+    erk = simulate(P_LOOP, params={"P": 2e-3}, stop_time=STOP, solver="erk")
+    bdf = simulate(P_LOOP, params={"P": 2e-3}, stop_time=STOP)
+    assert table["e.min"][0] == erk.e.min() != bdf.e.min()
+    with pytest.raises(DyncoError, match="--solver must be"):
+        sweep(P_LOOP, {"ctrl.P": [2e-3]}, stop_time=STOP, workers=1, solver="radau")
