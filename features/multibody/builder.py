@@ -83,10 +83,12 @@ class Multibody:
         return symbol(name)
 
     def frame(self, name: str, parent: str = mb.WORLD,
-              rotate: Sequence[tuple[str, Value]] = (),
+              rotate: Sequence[tuple[str | Sequence[Value], Value]] = (),
               translate: Sequence[Value] = (0, 0, 0)) -> str:
         loc = _user_line()
         rotations = [mb.Rotation(self._axis(axis, loc), self._expr(angle, loc))
+                     if isinstance(axis, str) else
+                     mb.Rotation(0, self._expr(angle, loc), self._vector(axis, loc, "an axis"))
                      for axis, angle in rotate]
         self._system.frames[name] = mb.Frame(name, parent, rotations,
                                              self._vector(translate, loc, "translate"), loc)

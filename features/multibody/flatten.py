@@ -26,7 +26,9 @@ def prefixed_multibody(system: mb.MultibodyIR, prefix: str, rename: Rename) -> m
         rate_of=None if s.rate_of is None else prefix + s.rate_of,
         frame=None if s.frame is None else frame(s.frame)) for n, s in system.speeds.items()}
     frames = {frame(n): mb.Frame(frame(n), frame(f.parent),
-                                 [mb.Rotation(r.axis, rename(r.angle)) for r in f.rotations],
+                                 [mb.Rotation(r.axis, rename(r.angle),
+                                              None if r.direction is None else vector(r.direction))
+                                  for r in f.rotations],
                                  vector(f.translation), f.loc)
               for n, f in system.frames.items()}
     bodies = {prefix + n: mb.Body(prefix + n, frame(b.frame), rename(b.mass), vector(b.cg),

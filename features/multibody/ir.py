@@ -51,10 +51,12 @@ class Speed:
 
 @dataclass
 class Rotation:
-    """One elementary rotation about an axis (0, 1, 2 = x, y, z) of the frame rotated so far."""
+    """One rotation by `angle` about an axis of the frame rotated so far: x, y or z (`axis`
+    0, 1, 2), or, with `direction` set, the fixed axis of those components (any length)."""
 
     axis: int
     angle: sympy.Expr
+    direction: Vector | None = None
 
 
 @dataclass

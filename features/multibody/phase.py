@@ -27,8 +27,8 @@ from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.constraints import apply_constraints
 from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot,
-                                              elementary_rotation, mat_mat, mat_vec, scale,
-                                              transpose)
+                                              mat_mat, mat_vec, scale, step_axis,
+                                              step_rotation, transpose)
 
 SINGULAR_CONDITION = 1e12
 PREFIX = "dy_mb."
@@ -138,9 +138,9 @@ class _Jourdain:
         for step in reversed(frame.rotations):
             # omega_rel in this frame's components: each angle rate about its own axis,
             # carried through the rotations that follow it
-            axis_in_frame = rotation[step.axis]
+            axis_in_frame = step_axis(step.axis, step.direction, rotation)
             relative_omega = add(relative_omega, scale(self.rate(step.angle), axis_in_frame))
-            rotation = mat_mat(elementary_rotation(step.axis, step.angle), rotation)
+            rotation = mat_mat(step_rotation(step.axis, step.direction, step.angle), rotation)
         rotation = self.define_mat(f"{frame.name}.R", rotation)
         offset = frame.translation
         offset_rate = self.rate_vec(offset)

@@ -112,9 +112,18 @@ class _Section:
         rotations = []
         for item in node.value:
             entries = self.r.entries(item, what) if isinstance(item, MappingNode) else []
+            keys = {key for key, _, _ in entries}
+            if keys == {"axis", "angle"}:
+                fields = {key: value for key, _, value in entries}
+                rotations.append(mb.Rotation(0, self.r.expression(
+                    fields["angle"], f"angle in {what}", numeric=True),
+                    self.vector(fields["axis"], f"axis in {what}")))
+                continue
             if len(entries) != 1:
-                raise DyncoError(f"each step of {what} is one `axis: angle`", self.r.loc(item),
-                                 "write e.g. [z: psi, y: theta, x: phi]")
+                raise DyncoError(f"each step of {what} is one `axis: angle`, or "
+                                 "`{axis: [ax, ay, az], angle: ...}`", self.r.loc(item),
+                                 "write e.g. [z: psi, y: theta, x: phi] or "
+                                 "[{axis: [1, 1, 0], angle: q}]")
             axis_name, axis_node, angle = entries[0]
             rotations.append(mb.Rotation(self.axis(axis_node, what),
                                          self.r.expression(angle, f"angle in {what}", numeric=True)))

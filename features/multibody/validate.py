@@ -116,6 +116,14 @@ class _Checker:
             exprs = [r.angle for r in frame.rotations] + list(frame.translation)
             self.restricted(exprs, allowed, frame.loc, f"the geometry of frame {name}",
                             "coordinates, parameters and time")
+            for step in frame.rotations:
+                if step.direction is None:
+                    continue
+                self.restricted(step.direction, set(self.model.parameters), frame.loc,
+                                f"a rotation axis of frame {name}", "parameters")
+                if all(e == 0 for e in step.direction):
+                    raise DyncoError(f"a rotation axis of frame {name} is [0, 0, 0]",
+                                     frame.loc, "give the axis' direction, e.g. [1, 1, 0]")
 
     def bodies(self) -> None:
         for name, body in self.system.bodies.items():

@@ -50,3 +50,28 @@ def elementary_rotation(axis: int, angle: sympy.Expr) -> Mat:
     if axis == 1:
         return ((c, ZERO, s), (ZERO, one, ZERO), (-s, ZERO, c))
     return ((c, -s, ZERO), (s, c, ZERO), (ZERO, ZERO, one))
+
+
+def axis_rotation(direction: Vec, angle: sympy.Expr) -> Mat:
+    """Rodrigues' matrix of a rotation by `angle` about `direction` (normalised here):
+    c I + s [n]x + (1 - c) n n^T, components in the rotated frame -> the original."""
+    length = sympy.sqrt(dot(direction, direction))
+    n = tuple(e / length for e in direction)
+    c, s = sympy.cos(angle), sympy.sin(angle)
+    cross_matrix = ((ZERO, -n[2], n[1]), (n[2], ZERO, -n[0]), (-n[1], n[0], ZERO))
+    return tuple(tuple(c * int(i == j) + s * cross_matrix[i][j] + (1 - c) * n[i] * n[j]
+                       for j in range(3)) for i in range(3))  # type: ignore
+
+
+def step_rotation(axis: int, direction: Vec | None, angle: sympy.Expr) -> Mat:
+    """One step of a frame's `rotate:`: about x, y or z, or about a fixed direction."""
+    return elementary_rotation(axis, angle) if direction is None else \
+        axis_rotation(direction, angle)
+
+
+def step_axis(axis: int, direction: Vec | None, later: Mat) -> Vec:
+    """The step's unit axis in the components of the frame rotated by `later` after it."""
+    if direction is None:
+        return later[axis]
+    length = sympy.sqrt(dot(direction, direction))
+    return mat_vec(transpose(later), tuple(e / length for e in direction))  # type: ignore
