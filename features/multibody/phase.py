@@ -25,13 +25,11 @@ from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
+from dynco.features.multibody.composite import CompositeTree
+from dynco.features.multibody.vectors import (
+    IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot, elementary_rotation, mat_mat, mat_vec,
+    scale, transpose)
 
-Vec = tuple[sympy.Expr, sympy.Expr, sympy.Expr]
-Mat = tuple[Vec, Vec, Vec]
-ZERO = sympy.Integer(0)
-ZERO_VEC: Vec = (ZERO, ZERO, ZERO)
-IDENTITY: Mat = ((sympy.Integer(1), ZERO, ZERO), (ZERO, sympy.Integer(1), ZERO),
-                 (ZERO, ZERO, sympy.Integer(1)))
 SINGULAR_CONDITION = 1e12
 PREFIX = "dy_mb."
 
@@ -56,48 +54,6 @@ def equations_of_motion(flat: FlatModel) -> FlatModel:
     return out
 
 
-# -- small vector algebra on tuples of sympy expressions ---------------------------
-def add(*vectors: Vec) -> Vec:
-    return tuple(sympy.Add(*components) for components in zip(*vectors))  # type: ignore
-
-
-def scale(factor: sympy.Expr, v: Vec) -> Vec:
-    return (factor * v[0], factor * v[1], factor * v[2])
-
-
-def dot(a: Vec, b: Vec) -> sympy.Expr:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a: Vec, b: Vec) -> Vec:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def mat_vec(m: Mat, v: Vec) -> Vec:
-    return (dot(m[0], v), dot(m[1], v), dot(m[2], v))
-
-
-def transpose(m: Mat) -> Mat:
-    return ((m[0][0], m[1][0], m[2][0]), (m[0][1], m[1][1], m[2][1]),
-            (m[0][2], m[1][2], m[2][2]))
-
-
-def mat_mat(a: Mat, b: Mat) -> Mat:
-    bt = transpose(b)
-    return tuple(tuple(dot(row, col) for col in bt) for row in a)  # type: ignore
-
-
-def elementary_rotation(axis: int, angle: sympy.Expr) -> Mat:
-    """The matrix taking components in the rotated frame to the original frame."""
-    c, s = sympy.cos(angle), sympy.sin(angle)
-    one = sympy.Integer(1)
-    if axis == 0:
-        return ((one, ZERO, ZERO), (ZERO, c, -s), (ZERO, s, c))
-    if axis == 1:
-        return ((c, ZERO, s), (ZERO, one, ZERO), (-s, ZERO, c))
-    return ((c, -s, ZERO), (s, c, ZERO), (ZERO, ZERO, one))
-
-
 @dataclass
 class _Motion:
     """Kinematics of a frame, all vectors in the frame's own components."""
@@ -115,6 +71,8 @@ class _Motion:
     orientation: Mat | None = None
     position: Vec | None = None
     """World orientation A_0F and world position of the origin, made when needed."""
+    introduced: frozenset[int] = frozenset()
+    """The speeds that enter here: the joint's, not carried from the parent."""
 
 
 class _Jourdain:
@@ -134,6 +92,8 @@ class _Jourdain:
         self.kinematic_rows: list[tuple[mb.Speed, sympy.Expr]] = []
         self.mass: dict[tuple[int, int], sympy.Expr] = {}
         self.forces: list[sympy.Expr] = [ZERO] * len(self.speeds)
+        self.tree: CompositeTree | None = None
+        """Where the speeds enter at one frame each: M and Q by composite bodies."""
 
     # -- named intermediate quantities ---------------------------------------------
     def define(self, name: str, expr: sympy.Expr) -> sympy.Expr:
@@ -219,7 +179,8 @@ class _Jourdain:
             scale(sympy.Integer(2), cross(parent.omega, offset_rate)),
             self.rate_vec(offset_rate))))
         return _Motion(rotation, omega, velocity, omega_partials, velocity_partials,
-                       alpha_rest, accel_rest)
+                       alpha_rest, accel_rest,
+                       introduced=frozenset(relative_partials.keys() | offset_partials.keys()))
 
     def require_trivial(self, frame: mb.Frame, rates: tuple[sympy.Expr, ...]) -> None:
         placeholders = set(self.placeholders.values())
@@ -259,7 +220,8 @@ class _Jourdain:
         omega, velocity = tuple(vectors[True]), tuple(vectors[False])
         accel_rest = self.define_vec(f"{frame.name}.accR", cross(omega, velocity))  # type: ignore
         return _Motion(rotation, omega, velocity, partials[True], partials[False],  # type: ignore
-                       ZERO_VEC, accel_rest)
+                       ZERO_VEC, accel_rest,
+                       introduced=frozenset(partials[True].keys() | partials[False].keys()))
 
     def require_zero(self, frame: mb.Frame, angular: bool, axis: int,
                      component: sympy.Expr) -> None:
@@ -297,12 +259,16 @@ class _Jourdain:
 
     # -- Jourdain -----------------------------------------------------------------
     def assemble(self) -> None:
+        self.tree = CompositeTree.of(self)
         for body in self.system.bodies.values():
             self.add_body(body)
         for force in self.system.forces:
             self.add_force(force)
         for spring in self.system.springs:
             self.add_spring(spring)
+        if self.tree is not None:
+            self.mass = self.tree.mass_matrix()
+            self.forces = self.tree.generalized_forces()
 
     def point_partials(self, frame: str, point: Vec) -> dict[int, Vec]:
         motion = self.motion(frame)
@@ -311,6 +277,10 @@ class _Jourdain:
                 for p in motion.velocity_partials.keys() | motion.omega_partials.keys()}
 
     def add_body(self, body: mb.Body) -> None:
+        linear, angular = self.inertial_loads(body)
+        if self.tree is not None:
+            self.tree.add_load(body.frame, body.cg, linear, angular)
+            return
         motion = self.motion(body.frame)
         name = f"{body.frame}.{body.name}"
         cg_partials = {p: self.define_vec(f"{name}.dvc{p}", v)
@@ -324,6 +294,12 @@ class _Jourdain:
                 term = body.mass * dot(cg_partials.get(p, ZERO_VEC), cg_partials.get(q, ZERO_VEC))
                 term += dot(motion.omega_partials.get(p, ZERO_VEC), inertia_omega.get(q, ZERO_VEC))
                 self.mass[p, q] = self.mass.get((p, q), ZERO) + term
+        self.add_generalized(cg_partials, motion.omega_partials, linear, angular)
+
+    def inertial_loads(self, body: mb.Body) -> tuple[Vec, Vec]:
+        """Gravity less m a_cg, and -(Theta alpha_R + omega x Theta omega), in frame components."""
+        motion = self.motion(body.frame)
+        name = f"{body.frame}.{body.name}"
         omega = motion.omega
         cg_accel = add(motion.accel_rest, cross(motion.alpha_rest, body.cg),
                        cross(omega, cross(omega, body.cg)))
@@ -333,7 +309,7 @@ class _Jourdain:
         linear = self.define_vec(f"{name}.F", add(applied, scale(-body.mass, cg_accel)))
         angular = self.define_vec(f"{name}.T", scale(-1, add(
             mat_vec(body.inertia, motion.alpha_rest), cross(omega, mat_vec(body.inertia, omega)))))
-        self.add_generalized(cg_partials, motion.omega_partials, linear, angular)
+        return linear, angular
 
     def add_generalized(self, point_partials: dict[int, Vec], omega_partials: dict[int, Vec],
                         force: Vec, torque: Vec) -> None:
@@ -344,6 +320,9 @@ class _Jourdain:
     def add_load(self, frame: str, point: Vec, force: Vec, torque: Vec) -> None:
         """Force and torque (frame components) at `point` of `frame`."""
         if frame == mb.WORLD:
+            return
+        if self.tree is not None:
+            self.tree.add_load(frame, point, force, torque)
             return
         self.add_generalized(self.point_partials(frame, point), self.motion(frame).omega_partials,
                              force, torque)

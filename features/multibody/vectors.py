@@ -1,0 +1,52 @@
+"""Vectors and 3x3 matrices as tuples of sympy expressions: the multibody phase's algebra."""
+from __future__ import annotations
+
+import sympy
+
+Vec = tuple[sympy.Expr, sympy.Expr, sympy.Expr]
+Mat = tuple[Vec, Vec, Vec]
+ZERO = sympy.Integer(0)
+ZERO_VEC: Vec = (ZERO, ZERO, ZERO)
+IDENTITY: Mat = ((sympy.Integer(1), ZERO, ZERO), (ZERO, sympy.Integer(1), ZERO),
+                 (ZERO, ZERO, sympy.Integer(1)))
+
+
+def add(*vectors: Vec) -> Vec:
+    return tuple(sympy.Add(*components) for components in zip(*vectors))  # type: ignore
+
+
+def scale(factor: sympy.Expr, v: Vec) -> Vec:
+    return (factor * v[0], factor * v[1], factor * v[2])
+
+
+def dot(a: Vec, b: Vec) -> sympy.Expr:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a: Vec, b: Vec) -> Vec:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def mat_vec(m: Mat, v: Vec) -> Vec:
+    return (dot(m[0], v), dot(m[1], v), dot(m[2], v))
+
+
+def transpose(m: Mat) -> Mat:
+    return ((m[0][0], m[1][0], m[2][0]), (m[0][1], m[1][1], m[2][1]),
+            (m[0][2], m[1][2], m[2][2]))
+
+
+def mat_mat(a: Mat, b: Mat) -> Mat:
+    bt = transpose(b)
+    return tuple(tuple(dot(row, col) for col in bt) for row in a)  # type: ignore
+
+
+def elementary_rotation(axis: int, angle: sympy.Expr) -> Mat:
+    """The matrix taking components in the rotated frame to the original frame."""
+    c, s = sympy.cos(angle), sympy.sin(angle)
+    one = sympy.Integer(1)
+    if axis == 0:
+        return ((one, ZERO, ZERO), (ZERO, c, -s), (ZERO, s, c))
+    if axis == 1:
+        return ((c, ZERO, s), (ZERO, one, ZERO), (-s, ZERO, c))
+    return ((c, -s, ZERO), (s, c, ZERO), (ZERO, ZERO, one))
