@@ -53,7 +53,7 @@
     DY_ITERATION_MATRIX_COSTS(X, (k) * (iterations), n)                    \
     DY_DENSE_LU_SOLVE_COSTS(X, (k) * (iterations), n)
 
-#define DY_STEP_LINEARLY_IMPLICIT_EULER_WORK(n, m) ((n) * (n) + (m) * (m) + (n) + (m))
+#define DY_STEP_LINEARLY_IMPLICIT_EULER_WORK(n, m) ((m) * (m) + (n) + (m))
 #define DY_STEP_LINEARLY_IMPLICIT_EULER_COSTS(X, k, n, m)                  \
     X(rhs, (k)) X(jac, (k)) X(add, (k) * (n)) X(mul, (k) * ((m) + (n)))    \
     DY_ITERATION_MATRIX_COSTS(X, k, m) DY_DENSE_LU_SOLVE_COSTS(X, k, m)
@@ -71,7 +71,7 @@
 
 /* columns perturbed in all groups together, entries differenced */
 #define DY_FD_JACOBIAN_COSTS(X, k, groups, columns, entries)               \
-    X(rhs, (k) * ((groups) + 1)) X(DY_FABS, (k) * (columns))               \
+    X(rhs, (k) * (groups)) X(DY_FABS, (k) * (columns))                     \
     X(add, (k) * (2 * (columns) + (entries))) X(mul, (k) * (columns))      \
     X(div, (k) * (entries))
 

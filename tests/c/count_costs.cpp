@@ -74,12 +74,16 @@ void model_rhs(void *, number, const number *x, number *xdot)
     }
 }
 
-void model_jac(void *, number, const number *, number *J)
+// the block of the states block_index[0 .. block_size): what the step solves implicitly
+int block_size = 0;
+const int *block_index = nullptr;
+
+void model_jac(void *, number, const number *, const number *, number *J)
 {
     ++counted["jac"];
-    for (int j = 0; j < size; ++j)
-        for (int i = 0; i < size; ++i)
-            J[i + size * j] = entry(i, j);
+    for (int j = 0; j < block_size; ++j)
+        for (int i = 0; i < block_size; ++i)
+            J[i + block_size * j] = entry(block_index[i], block_index[j]);
 }
 
 // g(z) = z^3 + z - c per component: Newton converges in a few whole steps from z = 1
@@ -126,6 +130,8 @@ int main()
         dy_step_rk4(n, model_rhs, nullptr, 0, h, x, work);
         DY_STEP_RK4_COSTS(DECLARE, 1, n)
         report("rk4/" + sizes);
+        block_size = n;
+        block_index = index;
         for (int iterations = 1; iterations <= 3; ++iterations) {
             dy_step_implicit_euler(n, model_rhs, model_jac, nullptr, 0, h, iterations, index, x,
                                    work);
@@ -134,8 +140,10 @@ int main()
         }
         for (int m = 1; m <= n; ++m) {
             const int implicit[8] = {n - 1, 0, 2, 1, 4, 3, 5, 6};
+            block_size = m;
+            block_index = implicit;
             dy_step_linearly_implicit_euler(n, m, implicit, model_rhs, model_jac, nullptr, 0, h,
-                                            x, work);
+                                            nullptr, x, work);
             DY_STEP_LINEARLY_IMPLICIT_EULER_COSTS(DECLARE, 1, n, m)
             report("linearly-implicit-euler/" + sizes + "/" + std::to_string(m));
         }
@@ -165,11 +173,12 @@ int main()
     // 5 states, groups {0, 3} and {1, 4}: column 2 is not differenced
     const int column_start[] = {0, 2, 4}, columns[] = {0, 3, 1, 4};
     const int entry_start[] = {0, 3, 5}, entry_row[] = {0, 1, 3, 2, 4},
-              entry_column[] = {0, 0, 3, 1, 4};
-    number scale[5] = {1, 1, 1, 1, 1}, J[25], f0[5], xp[5], fg[5], increment[5];
+              entry_column[] = {0, 0, 3, 1, 4}, entry_slot[] = {0, 1, 18, 7, 24};
+    number scale[5] = {1, 1, 1, 1, 1}, J[25], f0[5] = {1, 2, 3, 4, 5}, xp[5], fg[5],
+           increment[5];
     size = 5;
-    dy_fd_jacobian(5, 2, column_start, columns, entry_start, entry_row, entry_column, scale,
-                   1e-8, model_rhs, nullptr, 0, x, J, f0, xp, fg, increment);
+    dy_fd_jacobian(5, 2, column_start, columns, entry_start, entry_row, entry_column,
+                   entry_slot, scale, 1e-8, model_rhs, nullptr, 0, x, f0, J, xp, fg, increment);
     DY_FD_JACOBIAN_COSTS(DECLARE, 1, 2, 4, 5)
     report("fd-jacobian/5");
     return 0;

@@ -2,13 +2,20 @@
 program with its Cholesky/LU solves in C), partial implicit Euler on the stiff tyre lags."""
 from __future__ import annotations
 
+import subprocess
+
 import numpy as np
 import pytest
+import sympy
 
 from dynco.compiler import simulate
+from dynco.compiler.api import read_csv
+from dynco.compiler.pipeline import run
 from dynco.compiler.targets.embedded.build import build_embedded
+from dynco.dsl.expr import symbol
 from tests.conftest import EXAMPLES, MODELS, run_host
 from tests.integration.test_embedded import FORBIDDEN, _compile
+from tests.program_evaluation import program_rhs, stored_values
 
 REALTIME = EXAMPLES / "vehicle" / "lane_change_realtime.yaml"
 
@@ -53,3 +60,40 @@ def test_multibody_loop_in_float_compiles_clean_without_heap_stdio_or_double_mat
     assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
     assert not {"sqrt", "cos", "fabs", "fmax"} & set(symbols), symbols
     assert "dy_dense_cholesky_solve(" in (build.out_dir / "half_car.c").read_text()
+
+
+def test_partial_implicit_euler_step_is_the_recursion_on_the_lag_block(tmp_path):
+    """Each step is x + h f(x) with (I - h J_II) dx_I = h f_I on the tyre lags, J_II by
+    forward differences from the step's f, here on the program evaluated independently
+    (tests/program_evaluation.py); the outputs read states only, so they run no program,
+    and the state struct holds the 8 x 8 block, not a 36 x 36 scratch."""
+    build = build_embedded(REALTIME, tmp_path, measure=True)
+    steps = 60
+    subprocess.run([str(build.host), "--steps", str(steps), "--output", str(tmp_path / "r.csv")],
+                   check=True)
+    loop = read_csv(tmp_path / "r.csv")
+    derived = run(REALTIME).derived
+    f = program_rhs(derived)
+    values = {symbol(p.name): p.value for p in derived.parameters}
+    for _ in derived.parameters:  # dependent parameters, to numbers
+        values = {k: sympy.sympify(v).xreplace(values) for k, v in values.items()}
+    stored = stored_values(derived.layout, values | {
+        symbol(s.name): 0 for s in derived.states})
+    names = [s.name for s in derived.states]
+    x = np.array([loop[name][0] for name in names])  # the loop's start
+    lags = sorted(names.index(name) for name in build.options.implicit)
+    h, epsilon = build.options.dt, 1.4901161193847656e-08
+    for _ in range(steps):
+        f0 = f(0.0, x, stored)
+        perturbed = x.copy()
+        increments = epsilon * (np.abs(x[lags]) + 1.0)
+        perturbed[lags] += increments  # the lags share no row: one group
+        block = np.diag((f(0.0, perturbed, stored) - f0)[lags] / increments)
+        delta = h * f0
+        delta[lags] = np.linalg.solve(np.eye(len(lags)) - h * block, h * f0[lags])
+        x = x + delta
+    final = np.array([loop[name][-1] for name in names])
+    np.testing.assert_allclose(final, x, rtol=1e-7, atol=1e-9)
+    outputs = next(fn for fn in build.cost["functions"] if fn["name"] == "outputs")
+    assert outputs["operations"] == {}
+    assert build.cost["state_bytes"] < 2000

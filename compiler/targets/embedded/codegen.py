@@ -75,6 +75,9 @@ class EmbeddedCode:
     runtime: tuple[str, ...] = RUNTIME_HEADERS
     input_names: list[str] = field(default_factory=list)
     output_names: list[str] = field(default_factory=list)
+    outputs_evaluate: bool = True
+    """Whether the outputs run the program (they read its values, or keep its loops'
+    guesses current); outputs of states, inputs and parameters alone do not."""
 
     def step_costs(self, runtime: dict[str, Counter]) -> tuple[list[FunctionCost], Counter]:
         """The functions one step calls, and the integration method's own arithmetic.
@@ -98,7 +101,8 @@ class EmbeddedCode:
             else:
                 jacobian = self.operations["jacobian"]
             functions.append(FunctionCost("jacobian", calls["jac"], jacobian))
-        functions.append(FunctionCost("outputs", 1, self.operations["outputs"] + evaluate))
+        functions.append(FunctionCost("outputs", 1, self.operations["outputs"]
+                                      + (evaluate if self.outputs_evaluate else Counter())))
         for name in ("discrete_update", "events"):  # counted in every step: the worst case
             if name in self.operations:
                 functions.append(FunctionCost(name, 1, self.operations[name]))
@@ -204,9 +208,10 @@ class _Generator:
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
         fd = self._fd_context() if program is not None and opts.implicit_method else None
-        jac = self.block(self.model.jacobian, "J[{slot}]") \
+        jac = self.block(self._jacobian_block(), "J[{slot}]") \
             if opts.implicit_method and program is None else None
         outputs = self.block(self.output_block(), "y->{slot}")
+        outputs["evaluate"] = program is not None and (outputs["uses_v"] or bool(program["loops"]))
         start = self.block(self.model.start, "x[{slot}]")
         clock = f"({self.stem}_real)s->tick * {upper}_DT"
         discrete_names = self.model.layout.names[DISCRETE]
@@ -265,7 +270,8 @@ class _Generator:
             operations["events"] = context["events"]["operations"]
         return EmbeddedCode(self.stem, files, operations,
                             input_names=[p.name for p in self.inputs],
-                            output_names=list(self.output_names))
+                            output_names=list(self.output_names),
+                            outputs_evaluate=outputs["evaluate"])
 
     def _holds(self, slot) -> bool:
         """What the loop's structs hold: states, parameters, inputs, discrete states and
@@ -294,13 +300,31 @@ class _Generator:
         return {"newton_rtol": self.printer.number(rtol),
                 "newton_atol": self.printer.number(NEWTON_FRACTION * float(experiment.atol))}
 
+    def _solved_implicitly(self) -> list[int]:
+        """The states whose Jacobian block the method forms: the implicit ones, or all."""
+        return self.implicit or list(range(self.n))
+
+    def _block_slot(self) -> dict[tuple[int, int], int]:
+        """(row, column) of df/dx -> its slot in the method's column-major block."""
+        index = self._solved_implicitly()
+        m = len(index)
+        return {(r, c): i + m * j for j, c in enumerate(index) for i, r in enumerate(index)}
+
+    def _jacobian_block(self) -> CodeBlock:
+        """The analytic Jacobian's entries in the block the method solves, nothing else."""
+        block = self._block_slot()
+        slots = {r + self.n * c: slot for (r, c), slot in block.items()}
+        return _select(self.model.jacobian, slots)
+
     def _fd_context(self) -> dict:
         """The difference Jacobian's column groups as flat C arrays, and its increments."""
-        groups = embedded_program.fd_groups(self.model, self.implicit or list(range(self.n)))
+        groups = embedded_program.fd_groups(self.model, self._solved_implicitly())
         columns = [c for group_columns, _ in groups for c in group_columns]
         entries = [e for _, group_entries in groups for e in group_entries]
+        block = self._block_slot()
         return dict(
             groups=len(groups), columns=columns, entries=entries,
+            slots=[block[e] for e in entries],
             column_start=_offsets([len(c) for c, _ in groups]),
             entry_start=_offsets([len(e) for _, e in groups]),
             scale=[self.printer.number(float(s.nominal)) for s in self.model.states],
