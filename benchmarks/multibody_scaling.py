@@ -1,15 +1,20 @@
-"""n-link planar chain, n = 2..20: dynco's Jourdain generator against sympy's KanesMethod
-(derive, cse + C code, compile) and one right-hand-side call against Pinocchio's ABA.
+"""n-link planar chain, n = 7..40: dynco's Jourdain generator (composite bodies) against
+sympy's KanesMethod (derive, cse + C code, compile) and one right-hand-side call, timed in
+C, against Pinocchio's ABA timed in C++.
 
-    .venv/bin/python benchmarks/multibody_scaling.py [--sizes 2 4 7 10 15 20] [--kane-max 10]
+    .venv/bin/python benchmarks/multibody_scaling.py [--sizes 7 10 20 40] [--kane-max 10]
 
-Pinocchio (`pip install pin`) is optional: without it that column stays empty.
+Pinocchio (`pip install -e '.[benchmarks]'`, the `pin` wheel) is optional: without it
+that column stays empty. Its C++ harness is compiled once (minutes: Pinocchio's headers
+are heavy) into build/pinocchio_aba; without a C++ compiler the Python binding is timed
+instead (about 1 us of binding overhead included).
 """
 from __future__ import annotations
 
 import argparse
 import os
 import subprocess
+import sysconfig
 import tempfile
 import time
 import timeit
@@ -30,7 +35,7 @@ HARNESS = r"""#define _POSIX_C_SOURCE 199309L
 #include "dy_model.h"
 int main(void) {
     const dy_model *m = dy_main_model();
-    double x[64], p[64], f[64], sink = 0.0;
+    double x[512], p[512], f[512], sink = 0.0;
     struct timespec a, b;
     long i, calls = %(calls)d;
     int k;
@@ -118,6 +123,34 @@ def time_kane(n: int, work: Path) -> dict[str, float]:
             "compile": time.perf_counter() - generated_at}
 
 
+ABA_HARNESS = Path(__file__).with_name("pinocchio_aba.cpp")
+ABA_BINARY = Path(__file__).resolve().parents[1] / "build" / "pinocchio_aba"
+
+
+def pinocchio_harness() -> Path | None:
+    """The C++ ABA timing harness, compiled once; None without Pinocchio's headers."""
+    prefix = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
+    eigen = Path(sysconfig.get_paths()["purelib"]) / "casadi" / "include" / "eigen3"
+    if not (prefix / "include" / "pinocchio").is_dir():
+        return None
+    if not ABA_BINARY.exists():
+        ABA_BINARY.parent.mkdir(exist_ok=True)
+        print("compiling the Pinocchio harness (once; a few minutes) ...", flush=True)
+        subprocess.run(["g++", "-O2", "-DNDEBUG", "-std=c++17",
+                        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+                        "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+                        f"-I{prefix / 'include'}", f"-I{eigen}", str(ABA_HARNESS),
+                        "-o", str(ABA_BINARY), f"-L{prefix / 'lib'}", "-lpinocchio_default",
+                        f"-Wl,-rpath,{prefix / 'lib'}"], check=True)
+    return ABA_BINARY
+
+
+def time_pinocchio_cxx(n: int, harness: Path) -> float:
+    """One ABA call in ns, timed in C++ (same chain, 200 000 calls)."""
+    out = subprocess.run([str(harness), str(n)], capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[0])
+
+
 def time_pinocchio(n: int) -> float | None:
     """One ABA call in ns, through pinocchio's Python binding (binding overhead included)."""
     try:
@@ -140,23 +173,27 @@ def time_pinocchio(n: int) -> float | None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[2, 4, 7, 10, 15, 20])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[7, 10, 20, 40])
     parser.add_argument("--kane-max", type=int, default=10,
                         help="largest n for KanesMethod (it grows steeply)")
     args = parser.parse_args()
-    print("| n | dynco derive | generate | gcc -O2 | rhs call | Kane derive | cse + ccode | gcc -O2 | Pinocchio ABA (Python call) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    harness = pinocchio_harness()
+    aba = "Pinocchio ABA (C++)" if harness else "Pinocchio ABA (Python call)"
+    print(f"| n | dynco derive | generate | gcc -O2 | cold total | rhs call | Kane derive | "
+          f"cse + ccode | gcc -O2 | Kane total / dynco | {aba} | ABA / dynco rhs |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for n in args.sizes:
         with tempfile.TemporaryDirectory() as tmp:
             work = Path(tmp)
             d = time_dynco(n, work)
             k = time_kane(n, work) if n <= args.kane_max else None
-        p = time_pinocchio(n)
-        kane_cols = (f"{k['derive']:.2f} s | {k['generate']:.2f} s | {k['compile']:.2f} s"
-                     if k else "— | — | —")
-        pin_col = f"{p / 1000:.1f} µs" if p is not None else "—"
+        p = time_pinocchio_cxx(n, harness) if harness else time_pinocchio(n)
+        cold = d["derive"] + d["generate"] + d["compile"]
+        kane_cols = (f"{k['derive']:.2f} s | {k['generate']:.2f} s | {k['compile']:.2f} s | "
+                     f"{sum(k.values()) / cold:.1f}x" if k else "— | — | — | —")
+        pin_cols = f"{p / 1000:.2f} µs | {p / d['call_ns']:.1f}x" if p is not None else "— | —"
         print(f"| {n} | {d['derive']:.2f} s | {d['generate']:.2f} s | {d['compile']:.2f} s | "
-              f"{d['call_ns']:.0f} ns | {kane_cols} | {pin_col} |", flush=True)
+              f"{cold:.2f} s | {d['call_ns']:.0f} ns | {kane_cols} | {pin_cols} |", flush=True)
 
 
 if __name__ == "__main__":

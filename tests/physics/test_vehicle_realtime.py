@@ -63,10 +63,12 @@ def test_multibody_loop_in_float_compiles_clean_without_heap_stdio_or_double_mat
 
 
 def test_partial_implicit_euler_step_is_the_recursion_on_the_lag_block(tmp_path):
-    """Each step is x + h f(x) with (I - h J_II) dx_I = h f_I on the tyre lags, J_II by
-    forward differences from the step's f, here on the program evaluated independently
-    (tests/program_evaluation.py); the outputs read states only, so they run no program,
-    and the state struct holds the 8 x 8 block, not a 36 x 36 scratch."""
+    """Each step is x + h f(x) with (I - h J_II) dx_I = h f_I on the tyre lags. The loop
+    forms J_II analytically along the program's assignments (the lag rows reach no solve);
+    here J_II comes from forward differences of the program evaluated independently
+    (tests/program_evaluation.py). One program evaluation per step: the Jacobian block
+    costs a few dozen operations, the outputs read states only; the state struct holds
+    the 8 x 8 block, not a 36 x 36 scratch."""
     build = build_embedded(REALTIME, tmp_path, measure=True)
     steps = 60
     subprocess.run([str(build.host), "--steps", str(steps), "--output", str(tmp_path / "r.csv")],
@@ -94,6 +96,18 @@ def test_partial_implicit_euler_step_is_the_recursion_on_the_lag_block(tmp_path)
         x = x + delta
     final = np.array([loop[name][-1] for name in names])
     np.testing.assert_allclose(final, x, rtol=1e-7, atol=1e-9)
-    outputs = next(fn for fn in build.cost["functions"] if fn["name"] == "outputs")
-    assert outputs["operations"] == {}
+    functions = {fn["name"]: fn for fn in build.cost["functions"]}
+    assert functions["outputs"]["operations"] == {}
+    assert functions["rhs"]["calls_per_step"] == 1
+    assert sum(functions["jacobian"]["operations"].values()) < 100
     assert build.cost["state_bytes"] < 2000
+
+
+@pytest.mark.parametrize("real", ["float", "double"])
+def test_realtime_loop_with_analytic_lag_block_compiles_clean_without_heap_or_stdio(
+        tmp_path, real):
+    build = build_embedded(REALTIME, tmp_path, measure=False, real=real)
+    symbols = _compile("cc", [], build.out_dir)
+    assert not [s for s in symbols if FORBIDDEN.match(s)], symbols
+    source = (build.out_dir / "lane_change_real_time.c").read_text()
+    assert "dy_fd_jacobian(" not in source

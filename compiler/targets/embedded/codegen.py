@@ -207,9 +207,10 @@ class _Generator:
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
-        fd = self._fd_context() if program is not None and opts.implicit_method else None
-        jac = self.block(self._jacobian_block(), "J[{slot}]") \
-            if opts.implicit_method and program is None else None
+        analytic = self._analytic_jacobian()
+        jac = self.block(analytic, "J[{slot}]") if analytic is not None else None
+        fd = self._fd_context() if opts.implicit_method and program is not None and jac is None \
+            else None
         outputs = self.block(self.output_block(), "y->{slot}")
         outputs["evaluate"] = program is not None and (outputs["uses_v"] or bool(program["loops"]))
         start = self.block(self.model.start, "x[{slot}]")
@@ -310,11 +311,19 @@ class _Generator:
         m = len(index)
         return {(r, c): i + m * j for j, c in enumerate(index) for i, r in enumerate(index)}
 
-    def _jacobian_block(self) -> CodeBlock:
-        """The analytic Jacobian's entries in the block the method solves, nothing else."""
-        block = self._block_slot()
-        slots = {r + self.n * c: slot for (r, c), slot in block.items()}
-        return _select(self.model.jacobian, slots)
+    def _analytic_jacobian(self) -> CodeBlock | None:
+        """The Jacobian block the method solves, as code: the derived Jacobian's entries,
+        or, for a program, the chain rule along its assignments where the implicit rows
+        reach no solve (partial implicit Euler's lags); None: forward differences."""
+        if not self.options.implicit_method:
+            return None
+        if self.model.program is None:
+            block = self._block_slot()
+            slots = {r + self.n * c: slot for (r, c), slot in block.items()}
+            return _select(self.model.jacobian, slots)
+        if self.options.method != "linearly-implicit-euler":
+            return None  # every row implicit: the speeds' rows go through M
+        return embedded_program.block_jacobian(self.model, self._solved_implicitly())
 
     def _fd_context(self) -> dict:
         """The difference Jacobian's column groups as flat C arrays, and its increments."""
@@ -382,13 +391,6 @@ def _offsets(sizes: list[int]) -> list[int]:
 def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:
     """The results of `block` in `slots`, renamed, with only the temporaries they need."""
     results = [(slots[slot], e) for slot, e in block.results if slot in slots]
-    needed: set[sympy.Symbol] = set()
-    pending = set().union(*(e.free_symbols for _, e in results)) if results else set()
-    definitions = dict(block.temporaries)
-    while pending:
-        sym = pending.pop()
-        if sym in definitions and sym not in needed:
-            needed.add(sym)
-            pending |= definitions[sym].free_symbols
+    needed = embedded_program.needed(dict(block.temporaries), [e for _, e in results])
     return CodeBlock([(s, e) for s, e in block.temporaries if s in needed], results)
 

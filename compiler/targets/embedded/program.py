@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy
 
-from dynco.compiler.ir.code import DerivedModel, NewtonStep, SolveStep
+from dynco.compiler.ir.code import AssignStep, CodeBlock, DerivedModel, NewtonStep, SolveStep
 from dynco.compiler.ir.layout import STATE, WORK
 
 # sqrt of the precision's machine epsilon: the usual forward-difference increment
@@ -17,6 +17,8 @@ FD_EPSILON = {"double": "1.4901161193847656e-08", "float": "3.4526698e-04f"}
 
 
 Group = tuple[list[int], list[tuple[int, int]]]
+Partials = dict[int, sympy.Expr] | None
+"""d value / d x_j for the implicit states j it depends on; None: through a solve or loop."""
 
 
 def fd_groups(model: DerivedModel, implicit: list[int]) -> list[Group]:
@@ -84,3 +86,83 @@ def rhs_dependencies(model: DerivedModel) -> list[set[int]]:
     for slot, expr in model.rhs.results:
         rows[slot] = depends(expr)
     return rows
+
+
+def block_jacobian(model: DerivedModel, implicit: list[int]) -> CodeBlock | None:
+    """df_I/dx_I, the block an implicit method solves, by the chain rule along the
+    program's assignments: code of states, parameters and inputs alone that recomputes
+    only the values the block needs. None where a row reaches a linear solve or a torn
+    loop, or its derivative is not plain code (the difference Jacobian serves those)."""
+    definitions, partials, rows = _chain_rule(model, set(implicit))
+    position = {state: k for k, state in enumerate(implicit)}
+    results = []
+    for i, row in enumerate(implicit):
+        derivative = _partials_of(rows[row], partials)
+        if derivative is None:
+            return None
+        results += [(i + len(implicit) * position[j], e) for j, e in derivative.items()]
+    used = needed(definitions, [e for _, e in results])
+    temporaries = [(sym, definitions[sym]) for sym in definitions if sym in used]
+    if any(e.has(sympy.Derivative, sympy.Subs, sympy.Heaviside, sympy.DiracDelta)
+           for _, e in temporaries + results):
+        return None
+    return CodeBlock(temporaries, sorted(results, key=lambda r: r[0]))
+
+
+def _chain_rule(model: DerivedModel, implicit: set[int]) -> tuple[
+        dict[sympy.Symbol, sympy.Expr], dict[sympy.Symbol, Partials], dict[int, sympy.Expr]]:
+    """Every assigned value as a fresh temporary in evaluation order, its partials, and
+    the rows of f in those temporaries. A solve's or loop's values have partials None."""
+    slots = model.layout.slots
+    work = {slot.index: sym for sym, slot in slots.items() if slot.kind == WORK}
+    partials: dict[sympy.Symbol, Partials] = {
+        sym: ({slot.index: sympy.Integer(1)} if slot.index in implicit else {})
+        for sym, slot in slots.items() if slot.kind == STATE}
+    fresh: dict[sympy.Symbol, sympy.Symbol] = {}
+    definitions: dict[sympy.Symbol, sympy.Expr] = {}
+
+    def assign(target: sympy.Symbol | int, expr: sympy.Expr) -> None:
+        name = sympy.Symbol(f"dy_j{len(definitions)}", real=True)
+        definitions[name] = expr.xreplace(fresh)
+        partials[name] = _partials_of(definitions[name], partials)
+        fresh[work[target] if isinstance(target, int) else target] = name
+
+    for step in model.program.steps:
+        if isinstance(step, AssignStep):
+            for target, expr in step.statements:
+                assign(target, expr)
+            continue
+        opaque = step.solution if isinstance(step, SolveStep) else step.tearing + [
+            target for target, _ in step.inner.statements if isinstance(target, int)]
+        for slot in opaque:
+            fresh.pop(work[slot], None)
+            partials[work[slot]] = None
+    for target, expr in model.rhs.temporaries:
+        assign(target, expr)
+    return definitions, partials, {slot: e.xreplace(fresh) for slot, e in model.rhs.results}
+
+
+def _partials_of(expr: sympy.Expr, partials: dict[sympy.Symbol, Partials]) -> Partials:
+    total: dict[int, sympy.Expr] = {}
+    for sym in expr.free_symbols:
+        known = partials.get(sym, {})  # parameters, inputs and time: constant here
+        if known is None:
+            return None
+        if known:
+            slope = sympy.diff(expr, sym)
+            for j, e in known.items():
+                total[j] = total.get(j, sympy.Integer(0)) + slope * e
+    return {j: e for j, e in total.items() if e != 0}
+
+
+def needed(definitions: dict[sympy.Symbol, sympy.Expr], exprs: list[sympy.Expr]
+           ) -> set[sympy.Symbol]:
+    """The temporaries among `definitions` that `exprs` read, directly or through others."""
+    found: set[sympy.Symbol] = set()
+    pending = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
+    while pending:
+        sym = pending.pop()
+        if sym in definitions and sym not in found:
+            found.add(sym)
+            pending |= definitions[sym].free_symbols
+    return found
