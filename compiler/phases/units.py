@@ -73,6 +73,7 @@ def check_units(flat: FlatModel) -> FlatModel:
         for name, update in clock.updates.items():
             checker.equal(update.lhs, update.rhs, f"the update of {name}", update.loc)
     _check_events(checker, flat)
+    _check_multibody(checker, flat)
     for name, par in flat.parameters.items():
         if not par.free:
             checker.equal(symbol(name), par.value, f"the value of {name}",
@@ -88,6 +89,58 @@ def _check_events(checker: "_Checker", flat: FlatModel) -> None:
         for a in event.assignments:
             checker.equal(symbol(a.target), a.value.replace(pre, lambda x: x),
                           f"the set of {a.target}", a.loc)
+
+
+MULTIBODY_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "angle": "rad",
+                   "force": "N", "torque": "N*m", "stiffness": "N/m", "damping": "N*s/m",
+                   "acceleration": "m/s^2", "velocity": "m/s", "angular_velocity": "rad/s"}
+"""What each quantity of a `multibody:` section is measured in (its dimension counts)."""
+
+
+def _check_multibody(checker: "_Checker", flat: FlatModel) -> None:
+    """Masses, lengths, inertias, loads, gravity and measures in their dimensions, and a
+    speed in its coordinate's unit per second (bare numbers adapt: they are SI)."""
+    system = flat.multibody
+    if system is None:
+        return
+    dims = {kind: parse_unit(unit, system.loc)[0] for kind, unit in MULTIBODY_UNITS.items()}
+
+    def require(exprs, kind: str, what: str, loc: SourceLoc) -> None:
+        for expr in exprs:
+            checker.require(expr, dims[kind], f"{what} ({MULTIBODY_UNITS[kind]})", loc)
+
+    for speed in system.speeds.values():
+        if speed.rate_of is not None:
+            checker.equal(symbol(speed.name), der(symbol(speed.rate_of)),
+                          f"speed {speed.name} = der({speed.rate_of})", speed.loc)
+        else:
+            kind = "angular_velocity" if speed.angular else "velocity"
+            require([symbol(speed.name)], kind, f"speed {speed.name}", speed.loc)
+    for frame in system.frames.values():
+        require(frame.translation, "length", f"the translation of frame {frame.name}", frame.loc)
+        require([r.angle for r in frame.rotations], "angle",
+                f"a rotation angle of frame {frame.name}", frame.loc)
+    for body in system.bodies.values():
+        require([body.mass], "mass", f"the mass of body {body.name}", body.loc)
+        require(body.cg, "length", f"the cg of body {body.name}", body.loc)
+        require([e for row in body.inertia for e in row], "inertia",
+                f"the inertia of body {body.name}", body.loc)
+    for force in system.forces:
+        require(force.force, "force", f"the force on {force.body}", force.loc)
+        require(force.torque, "torque", f"the torque on {force.body}", force.loc)
+        require(force.point or (), "length", f"the point of the force on {force.body}",
+                force.loc)
+    for spring in system.springs:
+        what = f"the spring-damper {spring.bodies[0]} -- {spring.bodies[1]}"
+        require([spring.stiffness], "stiffness", f"the stiffness of {what}", spring.loc)
+        require([spring.damping], "damping", f"the damping of {what}", spring.loc)
+        require([spring.length, *spring.points[0], *spring.points[1]], "length",
+                f"the length or a point of {what}", spring.loc)
+    require(system.gravity or (), "acceleration", "gravity", system.loc)
+    for measure in system.measures.values():
+        kind = "length" if measure.quantity == "position" else measure.quantity
+        require(measure.point, "length", f"the point of measure {measure.name}", measure.loc)
+        require([symbol(measure.name)], kind, f"measure {measure.name}", measure.loc)
 
 
 def parse_unit(text: str, loc: SourceLoc) -> tuple[Dim, float]:
@@ -173,6 +226,10 @@ def _pow(a: Dim, exp: Fraction) -> Dim:
     return tuple((n, e * exp) for n, e in a if e * exp)
 
 
+UNIT_HINT = ("check the units declared for the names in it; a numeric coefficient that "
+             "carries a unit can be written as a parameter with that unit")
+
+
 class _Mismatch(Exception):
     def __init__(self, left: sympy.Expr, left_dim: Dim, right: sympy.Expr, right_dim: Dim):
         super().__init__()
@@ -190,12 +247,25 @@ class _Checker:
             (a, da), (b, db) = exc.sides
             raise DyncoError(
                 f"unit mismatch in {what}: `{_show(a)}` is {describe(da)} but `{_show(b)}` is "
-                f"{describe(db)}", loc,
-                "check the units declared for the names in it; a numeric coefficient that "
-                "carries a unit can be written as a parameter with that unit") from None
+                f"{describe(db)}", loc, UNIT_HINT) from None
         except (ValueError, TypeError):
             raise DyncoError(f"cannot work out the units of {what}", loc,
                              "powers of quantities with units need constant exponents") from None
+
+    def require(self, expr: sympy.Expr, dim: Dim, what: str, loc: SourceLoc) -> None:
+        """`expr` of dimension `dim`, where its dimension is known."""
+        try:
+            found = self.same([expr])
+        except _Mismatch as exc:  # inside expr
+            (a, da), (b, db) = exc.sides
+            raise DyncoError(f"unit mismatch in {what}: `{_show(a)}` is {describe(da)} but "
+                             f"`{_show(b)}` is {describe(db)}", loc, UNIT_HINT) from None
+        except (ValueError, TypeError):
+            raise DyncoError(f"cannot work out the units of {what}", loc,
+                             "powers of quantities with units need constant exponents") from None
+        if found is not FREE and found != dim:
+            raise DyncoError(f"unit mismatch in {what}: `{_show(expr)}` is {describe(found)}",
+                             loc, UNIT_HINT)
 
     def same(self, exprs) -> Dim | None:
         """The common dimension of `exprs` (bare numbers adapt), or raise _Mismatch."""

@@ -166,10 +166,12 @@ class _Validator:
                     raise DyncoError(f"component {name!r} ({sub.name}) has no parameter {key!r}",
                                      override.loc, _choices(sub.parameters))
                 _require_parameters(override.value, model, override.loc, f"{name}.{key}")
+            states = {**sub.states, **({**sub.multibody.coordinates, **sub.multibody.speeds}
+                                       if sub.multibody else {})}
             for key, override in component.starts.items():
-                if key not in sub.states:
+                if key not in states:
                     raise DyncoError(f"component {name!r} ({sub.name}) has no state {key!r}",
-                                     override.loc, _choices(sub.states))
+                                     override.loc, _choices(states))
                 _require_parameters(override.value, model, override.loc, f"start of {name}.{key}")
 
     def connections(self, model: ir.ModelIR) -> None:
