@@ -74,6 +74,10 @@ class CompositeTree:
         frames = _frames_root_first(builder.system)
         entry: dict[int, str] = {}
         for name in frames:
+            parent = builder.system.frames[name].parent
+            if parent != mb.WORLD and not _speeds(builder.motion(parent)) <= _speeds(
+                    builder.motion(name)):
+                return None  # a frame that does not move with its parent's speeds
             for p in builder.motion(name).introduced:
                 if p in entry:
                     return None
@@ -166,6 +170,10 @@ class CompositeTree:
         offset = self.builder.system.frames[name].translation
         force = mat_vec(rotation, wrench[0])
         return force, add(mat_vec(rotation, wrench[1]), cross(offset, force))
+
+
+def _speeds(motion: Motion) -> set[int]:
+    return motion.omega_partials.keys() | motion.velocity_partials.keys()
 
 
 def _partial(motion: Motion, p: int) -> tuple[Vec, Vec]:

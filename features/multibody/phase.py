@@ -26,9 +26,10 @@ from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.composite import CompositeTree
-from dynco.features.multibody.vectors import (
-    IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot, elementary_rotation, mat_mat, mat_vec,
-    scale, transpose)
+from dynco.features.multibody.constraints import apply_constraints
+from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot,
+                                              elementary_rotation, mat_mat, mat_vec, scale,
+                                              transpose)
 
 SINGULAR_CONDITION = 1e12
 PREFIX = "dy_mb."
@@ -50,6 +51,8 @@ def equations_of_motion(flat: FlatModel) -> FlatModel:
                               linear_systems=flat.linear_systems + builder.linear_systems())
     for name, expr in measures.items():
         out.variables[name] = dataclasses.replace(out.variables[name], expr=expr)
+    if system.constraints:
+        out = apply_constraints(out, builder, values)
     _check_kinematics_regular(builder, values)
     return out
 

@@ -1,4 +1,4 @@
-"""Vectors and 3x3 matrices as tuples of sympy expressions: the multibody phase's algebra."""
+"""Small vector algebra on 3-tuples of sympy expressions, for the multibody phase."""
 from __future__ import annotations
 
 import sympy
