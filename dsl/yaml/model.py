@@ -134,15 +134,25 @@ class _Model(NodeReader):
                value_key: str, what: str) -> tuple[Shape, sympy.ImmutableMatrix]:
         """A shaped declaration's shape and value, its elements' names checked free."""
         shape = read_shape(self, fields, name)
+        if what == "parameter" and "value" not in fields:
+            raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
+                             "write `value: [[...], ...]` (rows) or a matrix expression")
         value = read_matrix_value(self, fields.get(value_key), shape, self.shapes,
                                   f"{value_key} of {what} {name}")
         declared = {**model.parameters, **model.states, **model.variables, **self.shapes}
-        for _, _, element in shape.elements(name):
+        for element in [name] + [element for _, _, element in shape.elements(name)]:
             if element in declared:
-                raise DyncoError(f"{name!r} has the element {element!r}, which is declared "
-                                 "too", self.loc(key_node), "rename one of them")
+                raise DyncoError(f"{name!r} is shaped and {element!r} is declared too",
+                                 self.loc(key_node), "rename one of them")
         self.shapes[name] = shape
         return shape, value
+
+    def check_not_shaped(self, name: str, key_node: Node) -> None:
+        """A scalar declaration may not reuse a shaped name (which expressions read as its
+        matrix)."""
+        if name in self.shapes:
+            raise DyncoError(f"{name!r} is shaped and {name!r} is declared too",
+                             self.loc(key_node), "rename one of them")
 
     def read_parameters(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "parameters"):
@@ -154,6 +164,7 @@ class _Model(NodeReader):
                         element, values[i, j], self.unit(fields, name), self.doc(fields, name),
                         self.loc(key_node))
                 continue
+            self.check_not_shaped(name, key_node)
             if "value" not in fields:
                 raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
                                  "write `value: <number>`")
@@ -181,6 +192,7 @@ class _Model(NodeReader):
             if "symmetric" in fields:
                 raise DyncoError(f"state {name!r} is symmetric but has no shape",
                                  self.loc(fields["symmetric"]), "add `shape: [n, n]`")
+            self.check_not_shaped(name, key_node)
             start = self.value_expr(fields, "start", f"state {name}")
             model.states[name] = ir.State(
                 name, sympy.Integer(0) if start is None else start,
@@ -193,6 +205,7 @@ class _Model(NodeReader):
             if "shape" in fields:
                 self.read_shaped_variable(model, name, key_node, fields)
                 continue
+            self.check_not_shaped(name, key_node)
             expr = self.expression(fields["expr"], f"variable {name}") if "expr" in fields else None
             model.variables[name] = ir.Variable(
                 name, expr, self.unit(fields, name), self.doc(fields, name), self.loc(key_node),

@@ -93,13 +93,16 @@ def test_shape_mismatches_are_located_errors(write_model, capsys, equation, line
     ("Q: {shape: [0]}", "whole numbers >= 1"),
     ("Q: {shape: 3}", "a list of one or two sizes"),
     ("Q: {start: 1, symmetric: true}", "symmetric but has no shape"),
-    ("P_1_1: {start: 0}", "element 'P_1_1', which is declared too"),
+    ("P_1_1: {start: 0}", "'P_1_1' is declared too"),
+    ("A: {start: 0}", "'A' is shaped and 'A' is declared too"),
+    ("B: {shape: [2]}", "parameter 'B' has no value"),
 ])
 def test_bad_shaped_declarations_are_located_errors(write_model, capsys, declaration, fragment):
     text = HEADER.replace("states:\n", f"states:\n  {declaration}\n", 1)
-    if declaration.startswith("P_1_1"):  # declared before P: P's element then clashes
-        text = text.replace(f"  {declaration}\n", "").replace("parameters:\n",
-                                                               f"parameters:\n  {declaration.replace('start', 'value')}\n")
+    if declaration.startswith(("P_1_1", "B")):  # a parameter, read before P
+        parameter = declaration.replace("start", "value")
+        text = text.replace(f"  {declaration}\n", "").replace(
+            "parameters:\n", f"parameters:\n  {parameter}\n")
     path = write_model(text)
     from dynco.compiler.cli import main
     status = main(["check", str(path)])
