@@ -1,10 +1,12 @@
 """derive: OdeSystem -> DerivedModel: explicit right-hand side, analytic Jacobian, CSE."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy
 
 from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
-from dynco.compiler.ir.system import OdeSystem
+from dynco.compiler.ir.system import ExplicitBlock, OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 from dynco.compiler.phases.derive.layout import storage_layout
 from dynco.compiler.phases.derive.program import program_blocks
@@ -22,7 +24,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     recorded = recorded_columns(ode)
     switches = None
     if ode.implicit is not None:
-        return residual_model(ode, recorded, column_units(ode, recorded))
+        return _residual_model(ode, recorded, switching)
     if ode.linear_systems or ode.torn_blocks:
         rhs, jacobian, column_block, program = program_blocks(ode, recorded)
         values = None
@@ -53,6 +55,21 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
         jacobian_pattern=(pattern_of(len(ode.states), [slot for slot, _ in jacobian.results])
                           if analytic else None),
         **_discrete_blocks(ode, program, values, switches))
+
+
+def _residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
+                    switching: bool) -> DerivedModel:
+    """A DAE for IDA (derive/residual.py) with its sampled blocks and events, the moving
+    switches of its residuals frozen on flags where the target locates events."""
+    dae = ode.implicit
+    # the residuals as one block of named assignments, which the switches freeze in order
+    named = ExplicitBlock([(symbol(f"residual {i}"), r) for i, r in enumerate(dae.residuals)])
+    switches = frozen_switches(replace(ode, blocks=[named])) if switching else None
+    residuals = [r for _, r in (named.assignments if switches is None
+                                else switches.assignments)]
+    model = residual_model(ode, recorded, column_units(ode, recorded),
+                           discrete_names(ode) + (switches.flags if switches else []), residuals)
+    return replace(model, **_discrete_blocks(ode, None, dae.definitions, switches))
 
 
 CASADI_STATES = 50
