@@ -108,6 +108,9 @@ def _parser() -> argparse.ArgumentParser:
                          "(repeatable): Bode diagram, step response or pole map")
     analyze.add_argument("--hz", action="store_true",
                          help="with --plot bode: frequency in Hz (default rad/s)")
+    analyze.add_argument("--frf", nargs="?", const="", metavar="LOW:HIGH[:N]",
+                         help="frequency response of the linearisation (magnitude, phase) "
+                         "over a band in rad/s, or Hz with --hz; bare: from the poles")
     analyze.set_defaults(run=_analyze)
     sweep = _sweep_parser(sub)
     for command in (build, sim):
@@ -272,15 +275,24 @@ def _analyze(args) -> int:
                      inputs=args.inputs, outputs=args.outputs,
                      stability_limit=args.stability_limit, time_budget=args.time_budget,
                      lyapunov=args.lyapunov, auto=args.auto, sample_time=args.sample_time,
-                     regressor=args.regressor, unknown=args.unknown, progress=_progress)
+                     regressor=args.regressor, unknown=args.unknown, progress=_progress,
+                     frf=_frf_band(args))
     print(json.dumps(report.to_json(), indent=2) if args.json else report.to_text(), end="",
           flush=True)
     for kind, file in args.plot:
         from dynco.compiler.analysis.plot import plot_linearisation
         _make_folder(Path(file).parent)
-        plot_linearisation(report.linearisation, kind, Path(file), hz=args.hz)
+        plot_linearisation(report.linearisation, kind, Path(file), hz=args.hz,
+                           response=report.frf)
         _progress(f"wrote {file}")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
+
+
+def _frf_band(args):
+    if args.frf is None:
+        return None
+    from dynco.compiler.analysis.frf import parse_band
+    return parse_band(args.frf, hz=args.hz)
 
 
 def _plot_needs_linearising(args) -> bool:

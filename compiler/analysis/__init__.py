@@ -8,6 +8,7 @@ from typing import Callable
 from dynco.compiler.analysis.auto_lyapunov import AutoLyapunov, auto_lyapunov
 from dynco.compiler.analysis.certificate import Certificate, check_certificate
 from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
+from dynco.compiler.analysis.frf import FrequencyBand, FrequencyResponse, frequency_response
 from dynco.compiler.analysis.linearise import Linearisation, linearise
 from dynco.compiler.analysis.regressor import RegressorRow, regressor
 from dynco.compiler.analysis.stability_limit import DEFAULT_TIME_BUDGET, StabilityLimit, \
@@ -40,6 +41,8 @@ class AnalysisRequest:
     regressor: bool = False
     unknown: list[str] | None = None
     """The parameters the regressor treats as unknown (default: all free parameters)."""
+    frf: FrequencyBand | None = None
+    """The band of a frequency response of the linearisation (None: no response)."""
 
 
 @dataclass
@@ -51,6 +54,7 @@ class AnalysisReport:
     auto_lyapunov: AutoLyapunov | None = None
     certificate: Certificate | None = None
     regressor: list[RegressorRow] | None = None
+    frf: FrequencyResponse | None = None
 
     @property
     def claims_hold(self) -> bool:
@@ -101,10 +105,12 @@ def analyse(products: Products, request: AnalysisRequest) -> AnalysisReport:
                          "analyse an ODE form of the model (e.g. in minimal coordinates)")
     loop = closed_loop(products, request.overrides)
     report = AnalysisReport(loop)
-    if request.linearise or request.stability_parameter or request.auto_lyapunov:
+    if request.linearise or request.stability_parameter or request.auto_lyapunov or request.frf:
         report.equilibrium = find_equilibrium(loop, request.operating_point, request.time)
         report.linearisation = linearise(loop, report.equilibrium, request.inputs,
                                          request.outputs)
+    if request.frf:
+        report.frf = frequency_response(report.linearisation, request.frf)
     if request.stability_parameter:
         report.stability_limit = stability_limit(loop, report.equilibrium,
                                                  request.stability_parameter,

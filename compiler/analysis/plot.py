@@ -2,11 +2,11 @@
 The responses come from python-control; each function returns the curves it drew."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
+from dynco.compiler.analysis.frf import FrequencyBand, FrequencyResponse, frequency_response
 from dynco.compiler.analysis.linearise import Linearisation
 from dynco.compiler.plot import Curve, pyplot, save
 from dynco.dsl.source import DyncoError, SourceLoc
@@ -21,12 +21,13 @@ def check_kinds(kinds: list[str]) -> None:
                              + " and a file name, e.g. --plot bode bode.png")
 
 
-def plot_linearisation(lin: Linearisation, kind: str, path: Path, hz: bool = False
-                       ) -> dict[str, list[Curve]]:
-    """Write the plot `kind` of `lin` to `path`; the curves by panel."""
+def plot_linearisation(lin: Linearisation, kind: str, path: Path, hz: bool = False,
+                       response: FrequencyResponse | None = None) -> dict[str, list[Curve]]:
+    """Write the plot `kind` of `lin` to `path` (a Bode plot of `response` when given); the
+    curves by panel."""
     check_kinds([kind])
     if kind == "bode":
-        return plot_bode(lin, path, hz)
+        return plot_bode(lin, path, hz, response)
     return plot_step(lin, path) if kind == "step" else plot_poles(lin, path)
 
 
@@ -44,32 +45,23 @@ def _label(lin: Linearisation, i: int, j: int) -> str:
     return f"{lin.inputs[j]} -> {lin.outputs[i]}"
 
 
-def frequency_grid(lin: Linearisation) -> np.ndarray:
-    """rad/s from a decade below the slowest pole or zero to a decade above the fastest."""
-    corners = np.abs(np.concatenate([lin.poles, *[c.zeros for c in lin.channels]]))
-    corners = corners[corners > 1e-12]
-    low, high = (corners.min(), corners.max()) if corners.size else (1.0, 1.0)
-    return np.logspace(math.floor(math.log10(low)) - 1, math.ceil(math.log10(high)) + 1, 800)
-
-
-def plot_bode(lin: Linearisation, path: Path, hz: bool = False) -> dict[str, list[Curve]]:
-    """Magnitude in dB and phase in degrees against frequency, one line per channel."""
-    pairs = _channel_pairs(lin, "Bode")
-    omega = frequency_grid(lin)
-    response = lin.to_control().frequency_response(omega, squeeze=False)
-    values = response.magnitude * np.exp(1j * response.phase)
-    x = omega / (2 * np.pi) if hz else omega
+def plot_bode(lin: Linearisation, path: Path, hz: bool = False,
+              response: FrequencyResponse | None = None) -> dict[str, list[Curve]]:
+    """Magnitude in dB and phase in degrees against frequency, one line per channel: of
+    `response` (`--frf`'s band) or over the decades around the poles and zeros."""
+    if response is None:
+        response = frequency_response(lin, FrequencyBand(hz=hz))
     magnitude, phase = [], []
-    for i, j in pairs:
-        label = _label(lin, i, j)
-        magnitude.append(Curve(label, x, 20 * np.log10(np.abs(values[i, j]))))
-        phase.append(Curve(label, x, np.degrees(np.unwrap(np.angle(values[i, j])))))
+    for channel in response.channels:
+        label = f"{channel.input} -> {channel.output}"
+        magnitude.append(Curve(label, response.frequencies, 20 * np.log10(channel.magnitude)))
+        phase.append(Curve(label, response.frequencies, channel.phase_deg))
     fig, (top, bottom) = _figure(2, lin.name + " - Bode diagram")
     for ax, curves, unit in ((top, magnitude, "magnitude [dB]"), (bottom, phase, "phase [deg]")):
         for curve in curves:
             ax.semilogx(curve.x, curve.y, lw=1.2, label=curve.label)
         ax.set_ylabel(unit)
-    bottom.set_xlabel("frequency [Hz]" if hz else "frequency [rad/s]")
+    bottom.set_xlabel(f"frequency [{response.unit}]")
     top.legend(fontsize="small")
     save(fig, path)
     return {"magnitude": magnitude, "phase": phase}

@@ -8,6 +8,7 @@ import numpy as np
 import sympy
 
 from dynco.compiler.analysis.conditions import Condition, expression_text
+from dynco.compiler.analysis.frf import FrequencyResponse
 from dynco.compiler.analysis.linearise import Channel, Linearisation
 
 SCHEMA = "dynco-analysis/1"
@@ -67,6 +68,8 @@ def to_json(report: AnalysisReport) -> dict:
             "step_factor": auto.step_factor, "reason": auto.reason or None}
     if report.certificate is not None:
         data["lyapunov"] = _certificate_json(report.certificate)
+    if report.frf is not None:
+        data["frequency_response"] = _frf_json(report.frf)
     if report.regressor is not None:
         data["regressor"] = [{
             "equation": row.equation.text, "location": str(row.equation.loc),
@@ -83,6 +86,15 @@ def _linearisation_json(lin: Linearisation) -> dict:
         "poles": _complex_list(lin.poles), "stable": lin.stable,
         "transmission_zeros": _complex_list(lin.transmission_zeros),
         "channels": [_channel_json(c) for c in lin.channels]}
+
+
+def _frf_json(frf: FrequencyResponse) -> dict:
+    return {"unit": frf.unit, "frequencies": [float(f) for f in frf.frequencies],
+            "channels": [{"input": c.input, "output": c.output,
+                          "magnitude": [float(m) for m in c.magnitude],
+                          "phase_deg": [float(p) for p in c.phase_deg],
+                          "peak": {"frequency": c.peak_frequency, "magnitude": c.peak_magnitude}}
+                         for c in frf.channels]}
 
 
 def _channel_json(channel: Channel) -> dict:
@@ -143,9 +155,23 @@ def to_text(report: AnalysisReport) -> str:
         lines += _auto_text(report.auto_lyapunov, report.linearisation)
     if report.certificate is not None:
         lines += _certificate_text(report.certificate)
+    if report.frf is not None:
+        lines += _frf_text(report.frf)
     if report.regressor is not None:
         lines += _regressor_text(report.regressor)
     return "\n".join(lines) + "\n"
+
+
+def _frf_text(frf: FrequencyResponse) -> list[str]:
+    lines = []
+    for c in frf.channels:
+        lines += ["", f"frequency response {c.input} -> {c.output} "
+                  f"(peak {c.peak_magnitude:.6g} at {c.peak_frequency:.6g} {frf.unit})",
+                  f"  {'frequency [' + frf.unit + ']':>16} {'magnitude':>14} {'dB':>10} "
+                  f"{'phase [deg]':>12}"]
+        lines += [f"  {f:>16.6g} {m:>14.6g} {20 * math.log10(m) if m > 0 else -math.inf:>10.4g} "
+                  f"{p:>12.5g}" for f, m, p in zip(frf.frequencies, c.magnitude, c.phase_deg)]
+    return lines
 
 
 def _fmt(value: float | None) -> str:
