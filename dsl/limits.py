@@ -22,4 +22,6 @@ MAX_UNIT_CHARS = 100
 MAX_UNIT_NESTING = 8
 MAX_UNIT_EXPONENT = 12
 MAX_BLOCK_ORDER = 32
+MAX_NOISE_COMPONENTS = 4096
+"""Cosines of one noise signal: each is a term of every right-hand-side evaluation."""
 """States of one linear block: its realisation is built and checked symbolically."""

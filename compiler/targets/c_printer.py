@@ -49,6 +49,10 @@ class CPrinter(C99CodePrinter):
             raise ValueError(f"no C for {expr.func} in the generated code")
         return "pre_" + self._print_Symbol(expr.args[0])
 
+    def _print_band_noise(self, expr):
+        """runtime_c/dy_noise.h's signal, from its five numbers (dsl/noise.py)."""
+        return "dy_noise(" + ", ".join(self._print(arg) for arg in expr.args) + ")"
+
     def number(self, value: float) -> str:
         return repr(value) + ("f" if self.real == "float" else "")
 

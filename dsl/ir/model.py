@@ -8,6 +8,7 @@ import sympy
 from dynco.dsl.expr import names_in
 from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.features.blocks.ir import LinearBlock
+from dynco.features.noise.ir import NoiseSignal
 from dynco.dsl.ir.embedded import EmbeddedSection
 from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
@@ -162,6 +163,8 @@ class ModelIR:
     """Linear transfer-function and state-space blocks (features/blocks/ir.py)."""
     events: EventsIR = field(default_factory=EventsIR)
     """Discrete variables and `when` clauses (features/events/ir.py)."""
+    noise: dict[str, NoiseSignal] = field(default_factory=dict)
+    """Band-limited random signals (features/noise/ir.py)."""
 
     def outputs_used(self) -> dict[str, set[str]]:
         """For each output, the other outputs its expression uses."""
@@ -182,5 +185,6 @@ class ModelIR:
             names.update(self.multibody.signal_names())
         names.update({name: st.loc for name, st in self.discrete_states().items()})
         names.update({b.output: b.output_loc for b in self.blocks.values()})
+        names.update({name: signal.loc for name, signal in self.noise.items()})
         names.update(self.events.signal_names())
         return names

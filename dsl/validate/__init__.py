@@ -10,6 +10,7 @@ from dynco.dsl.names import check_identifier, check_model_name, check_new_name
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate.analysis import validate_analysis_sections
 from dynco.features.blocks.validate import validate_blocks
+from dynco.features.noise.validate import validate_noise
 from dynco.features.events.validate import validate_events
 from dynco.features.multibody.validate import validate_multibody
 from dynco.features.ports.validate import port_member_kind, port_name_hint, \
@@ -41,6 +42,8 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
         return "discrete state"
     if any(block.output == head for block in model.blocks.values()):
         return "block output"
+    if head in model.noise:
+        return "noise signal"
     if model.multibody is not None and model.multibody.member_kind(head):
         return model.multibody.member_kind(head)
     return model.events.member_kind(head)
@@ -69,6 +72,7 @@ class _Validator:
                         _declared(model) | {name: st.loc for name, st in
                                             model.discrete_states().items()})
         validate_blocks(model, self.expression)
+        validate_noise(model, _require_parameters)
         validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:

@@ -18,13 +18,14 @@ from dynco.dsl.yaml.nodes import NodeReader, node_loc
 from dynco.dsl.yaml_guard import compose_file
 from dynco.features.events.reader import read_discrete_variables, read_events
 from dynco.features.multibody.reader import read_multibody_section
+from dynco.features.noise.reader import read_noise
 from dynco.features.ports.reader import is_port_connection, port_connection, \
     read_ports_section
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
                   "lyapunov", "operating_points", "discrete", "blocks", "discrete_variables",
-                  "events", "ports")
+                  "events", "ports", "noise")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal")
@@ -280,6 +281,9 @@ class _Model(NodeReader):
 
     def read_blocks(self, model: ir.ModelIR, node: Node) -> None:
         model.blocks = read_blocks(self, node)
+
+    def read_noise(self, model: ir.ModelIR, node: Node) -> None:
+        model.noise = read_noise(self, node)
 
     def _choice(self, node: Node, key: str, choices: tuple[str, ...]) -> str:
         text = self.text(node, key).lower()

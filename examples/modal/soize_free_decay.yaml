@@ -3,7 +3,7 @@ doc: >
   Free vibration of Soize & Le Fur's 5-DOF system released from x1 = 5 mm, where the
   cubic stiffness eps [K]_11 x1^2 is about 5 % of the linear one (run with
   --param sys.eps=0 for the linear system). The paper's random narrow-band excitation is
-  not modelled: dynco has no noise input.
+  examples/modal/soize_random.yaml.
 components:
   sys: {model: ../../models/modal/soize_five_dof.yaml, parameters: {x1_start: 0.005}}
 outputs:

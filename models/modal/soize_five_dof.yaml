@@ -11,9 +11,9 @@ doc: >
   form Q'' + Ct Q' + Kt Q + S^T r(X) = S^T F with X = S Q, so the model solves X = S Q
   and X' = S Q' for the modal coordinates (dynco's linear solve) and needs no inverse of
   S; only r needs [K]_jj = sum_k Kt_k (S^-1)_kj^2, given below as computed from the
-  printed data (tests/physics/test_modal_soize.py recomputes them). The paper's random
-  narrow-band excitation (14-28 Hz, intensity not printed) needs a noise input, which
-  dynco does not have: the forces F1..F5 are inputs, held at 0 by default.
+  printed data (tests/physics/test_modal_soize.py recomputes them). The forces F1..F5 are
+  inputs, held at 0 by default; examples/modal/soize_random.yaml drives them with the
+  paper's narrow-band random excitation (14-28 Hz; intensity and shape chosen there).
 parameters:
   f1: {value: 18.0, unit: Hz, doc: natural frequency of mode 1}
   f2: {value: 20.0, unit: Hz, doc: natural frequency of mode 2}

@@ -1,8 +1,8 @@
 """Soize & Le Fur's 5-DOF weakly nonlinear system (journal part 2, section 2): the
 matrices built from the printed modal data, the printed eigenfrequencies from
 `dynco analyze`, and the cubic stiffness against scipy on the physical equations
-M X'' + C X' + K X + r(X) = 0 written out here. The paper's random-excitation response
-is not reproduced: dynco has no noise input."""
+M X'' + C X' + K X + r(X) = 0 written out here. The random-excitation response is
+tests/physics/test_noise_response.py."""
 from __future__ import annotations
 
 import numpy as np

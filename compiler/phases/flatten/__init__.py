@@ -9,6 +9,7 @@ import sympy
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
+from dynco.features.noise.flatten import lower_noise
 from dynco.dsl.expr import names_in, symbol
 from dynco.dsl.ir import model as ir
 from dynco.features.events.flatten import add_prefixed_events
@@ -105,6 +106,7 @@ class _Flattener:
         add_prefixed_events(self.flat.events, model.events, prefix, rename)
         if model.blocks:
             lower_blocks(self.flat, model.blocks, prefix, rename)
+        lower_noise(self.flat, model.noise, prefix, rename)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
         # after the components: a contradiction is then reported at the connect line
