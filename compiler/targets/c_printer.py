@@ -50,8 +50,13 @@ class CPrinter(C99CodePrinter):
         return "pre_" + self._print_Symbol(expr.args[0])
 
     def _print_band_noise(self, expr):
-        """runtime_c/dy_noise.h's signal, from its five numbers (dsl/noise.py)."""
-        return "dy_noise(" + ", ".join(self._print(arg) for arg in expr.args) + ")"
+        """runtime_c/dy_noise.h's signal, from its five numbers (dsl/noise.py): the band as
+        double literals and the sum in double in every precision (the same signal), rounded
+        once in a float target."""
+        t, seed, low, high, n = expr.args
+        band = ", ".join(repr(float(f)) if f.is_number else self._print(f) for f in (low, high))
+        call = f"dy_noise({self._print(t)}, {self._print(seed)}, {band}, {self._print(n)})"
+        return f"((float){call})" if self.real == "float" else call
 
     def number(self, value: float) -> str:
         return repr(value) + ("f" if self.real == "float" else "")

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 import sympy
 
-from dynco.compiler.pipeline import run
+from dynco.compiler.pipeline import read, run
+from dynco.compiler.targets.embedded.build import embedded_target, resolve_options
 from dynco.dsl.expr import symbol
 from dynco.dsl.noise import band_noise, noise_components, noise_value
 from tests.conftest import assert_check_fails_located
@@ -91,3 +92,17 @@ def test_flat_model_holds_the_scaled_signal_and_evaluates_it(write_model):
     at = wave.subs(wave.args[0], 0.37).evalf()
     assert float(at) == pytest.approx(float(noise_value(0.37, 7, 14, 28, 64)), rel=1e-14)
     assert sympy.diff(expr, sympy.Symbol("x")) == 0
+
+
+@pytest.mark.parametrize("real,call", [
+    ("double", "dy_noise(t, 7, 14.0, 28.0, 64)"),
+    ("float", "((float)dy_noise(t, 7, 14.0, 28.0, 64))")])
+def test_generated_code_calls_the_runtime_with_the_band_in_double(write_model, real, call):
+    """The band as double literals in every precision: a float target's signal is the
+    double one rounded once, not a signal of a rounded band."""
+    model_ir = read(write_model(MODEL))
+    code = run(model_ir, target=embedded_target(resolve_options(model_ir, dt=1e-4,
+                                                                real=real))).code
+    text = code.files[f"{code.stem}.c"]
+    assert '#include "dy_noise.h"' in text and call in text
+    assert "cos(" not in text  # five numbers, not the cosines
