@@ -38,7 +38,8 @@ LIBRARY_FLAGS = ("-shared", *PIC_FLAGS, "-Wl,-Bsymbolic")
 """The shared library (runtime_c/dy_library.h): the drivers without main; -Bsymbolic binds
 its own symbols (dy_main_model, ...) inside it when several models' libraries are loaded."""
 RUNTIME_HEADERS = ("dy_model.h", "dy_csv.h", "dy_dense.h", "dy_costs.h", "dy_newton.h",
-                   "dy_driver.h", "dy_sundials.h", "dy_ode.h", "dy_library.h", "dy_noise.h")
+                   "dy_driver.h", "dy_sundials.h", "dy_ode.h", "dy_library.h", "dy_noise.h",
+                   "dy_table.h")
 
 
 @dataclass(frozen=True)

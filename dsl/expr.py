@@ -42,6 +42,9 @@ def symbol(name: str) -> sympy.Symbol:
 TIME = symbol("time")
 der = sympy.Function("der", real=True)
 pre = sympy.Function("pre", real=True)
+lookup = sympy.Function("lookup", real=True)
+"""lookup(table, x) or lookup(table, x, y): a table of the model's `tables:` section at a
+point; features/tables/flatten.py replaces it by the interpolation (dsl/tables.py)."""
 """pre(x): the value of x just before an event (features/events: only in `set:`)."""
 
 
@@ -100,13 +103,13 @@ _FUNCTIONS: dict[str, _Function] = {
     "floor": _Function(sympy.floor, 1),
     "ceil": _Function(sympy.ceiling, 1),
 }
-_CALLABLE = frozenset(_FUNCTIONS) | {"if_else", "der", "pre", "noevent"}
+_CALLABLE = frozenset(_FUNCTIONS) | {"if_else", "der", "pre", "noevent", "lookup"}
 RESERVED_NAMES = _CALLABLE | {"pi", "time"}
 
 _HINT = (
     "expressions may use only numbers, variable names (such as plant.y), + - * / ^, "
     "parentheses, comparisons < <= > >= == !=, and/or/not, pi, time, der(x), "
-    "if_else(condition, a, b), noevent(e) and the functions " + ", ".join(sorted(_FUNCTIONS))
+    "if_else(condition, a, b), noevent(e), lookup(table, x[, y]) and the functions " + ", ".join(sorted(_FUNCTIONS))
 )
 _CONDITION_HINT = "use if_else(condition, a, b) to choose between two values"
 
@@ -630,6 +633,8 @@ class _Builder:
             return pre(symbol(self.variable_argument(node, "pre")))
         if name == "if_else":
             return self.choice(node, depth)
+        if name == "lookup":
+            return self.table_lookup(node, depth)
         if name == "noevent":
             self.check_arity(node, "noevent", 1, 1)
             return self.build(node, noevent, self.number(node.args[0], depth + 1))
@@ -640,6 +645,16 @@ class _Builder:
                          _MAX_ARGUMENTS if function.variadic else function.arity)
         args = [self.number(arg, depth + 1) for arg in node.args]
         return self.build(node, function.build, *args)
+
+    def table_lookup(self, node: ast.Call, depth: int) -> sympy.Expr:
+        """lookup(table, x[, y]): the table by name, then one or two coordinates."""
+        self.check_arity(node, "lookup", 2, 3)
+        table = node.args[0]
+        if not isinstance(table, ast.Name) or table.id in RESERVED_NAMES:
+            self.fail(table, "lookup() takes a table's name first",
+                      "declare the table under `tables:` and write lookup(name, x)")
+        coordinates = [self.number(arg, depth + 1) for arg in node.args[1:]]
+        return self.build(node, lookup, symbol(table.id), *coordinates)
 
     def check_arity(self, node: ast.Call, name: str, least: int, most: int) -> None:
         count = len(node.args)

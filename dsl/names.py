@@ -133,3 +133,12 @@ def c_stem(model_name: str) -> str:
 def c_identifier(flat_name: str) -> str:
     """The C identifier of a flattened dotted name: `plant.y` -> `plant__y` (injective)."""
     return flat_name.replace(".", "__")
+
+
+def claim_name(seen: dict[str, SourceLoc], name: str, loc: SourceLoc, kind: str) -> None:
+    """Check `name` as an identifier new to `seen` (a model's names), then add it."""
+    check_identifier(name, loc, kind)
+    if name in seen:
+        raise DyncoError(f"duplicate name {name!r}: the {kind} clashes with a declaration "
+                         f"at line {seen[name].line}", loc, "every name of a model must be unique")
+    seen[name] = loc

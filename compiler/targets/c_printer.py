@@ -58,6 +58,34 @@ class CPrinter(C99CodePrinter):
         call = f"dy_noise({self._print(t)}, {self._print(seed)}, {band}, {self._print(n)})"
         return f"((float){call})" if self.real == "float" else call
 
+    def _print_table1(self, expr):
+        return self._table_call("dy_table1", expr)
+
+    def _print_table1_slope(self, expr):
+        return self._table_call("dy_table1_slope", expr)
+
+    def _print_table2(self, expr):
+        return self._table_call("dy_table2_part", expr, 0)
+
+    def _print_table2_dx(self, expr):
+        return self._table_call("dy_table2_part", expr, 1)
+
+    def _print_table2_dy(self, expr):
+        return self._table_call("dy_table2_part", expr, 2)
+
+    def _table_call(self, function: str, expr, part: int | None = None) -> str:
+        """runtime_c/dy_table.h on the table's data (dsl/tables.py): the coordinates, the
+        knot counts (one per coordinate), then the data as C99 compound literals in double
+        (knots, then the coefficients or the grid's values)."""
+        points = [arg for arg in expr.args if not isinstance(arg, sympy.Tuple)]
+        data = [arg for arg in expr.args if isinstance(arg, sympy.Tuple)]
+        counts = [str(len(knots)) for knots in data[:len(points)]]
+        arrays = ["(const double[]){" + ", ".join(repr(float(v)) for v in d) + "}"
+                  for d in data]
+        args = [self._print(p) for p in points] + counts + arrays
+        call = f"{function}({', '.join(args + ([str(part)] if part is not None else []))})"
+        return f"((float){call})" if self.real == "float" else call
+
     def number(self, value: float) -> str:
         return repr(value) + ("f" if self.real == "float" else "")
 

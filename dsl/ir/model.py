@@ -9,6 +9,7 @@ from dynco.dsl.expr import names_in
 from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.features.blocks.ir import LinearBlock
 from dynco.features.noise.ir import NoiseSignal
+from dynco.features.tables.ir import Table
 from dynco.dsl.ir.embedded import EmbeddedSection
 from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
@@ -165,6 +166,8 @@ class ModelIR:
     """Discrete variables and `when` clauses (features/events/ir.py)."""
     noise: dict[str, NoiseSignal] = field(default_factory=dict)
     """Band-limited random signals (features/noise/ir.py)."""
+    tables: dict[str, Table] = field(default_factory=dict)
+    """Lookup tables (features/tables/ir.py)."""
 
     def outputs_used(self) -> dict[str, set[str]]:
         """For each output, the other outputs its expression uses."""
@@ -186,5 +189,6 @@ class ModelIR:
         names.update({name: st.loc for name, st in self.discrete_states().items()})
         names.update({b.output: b.output_loc for b in self.blocks.values()})
         names.update({name: signal.loc for name, signal in self.noise.items()})
+        names.update({name: table.loc for name, table in self.tables.items()})
         names.update(self.events.signal_names())
         return names

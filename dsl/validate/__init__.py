@@ -11,6 +11,7 @@ from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate.analysis import validate_analysis_sections
 from dynco.features.blocks.validate import validate_blocks
 from dynco.features.noise.validate import validate_noise
+from dynco.features.tables.validate import check_lookups, validate_tables
 from dynco.features.events.validate import validate_events
 from dynco.features.multibody.validate import validate_multibody
 from dynco.features.ports.validate import port_member_kind, port_name_hint, \
@@ -44,6 +45,8 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
         return "block output"
     if head in model.noise:
         return "noise signal"
+    if head in model.tables:
+        return "table"
     if model.multibody is not None and model.multibody.member_kind(head):
         return model.multibody.member_kind(head)
     return model.events.member_kind(head)
@@ -73,6 +76,7 @@ class _Validator:
                                             model.discrete_states().items()})
         validate_blocks(model, self.expression)
         validate_noise(model, _require_parameters)
+        validate_tables(model)
         validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:
@@ -146,6 +150,7 @@ class _Validator:
             raise DyncoError(f"pre() outside an event, in {what}", loc,
                              "pre(x) is the value just before an event: use it in an "
                              "event's `set:` only")
+        check_lookups(model, expr, loc, what)
         for name in sorted(names_in(expr)):
             kind = member_kind(model, name)
             if kind is None or kind in ("component", "port"):

@@ -19,13 +19,14 @@ from dynco.dsl.yaml_guard import compose_file
 from dynco.features.events.reader import read_discrete_variables, read_events
 from dynco.features.multibody.reader import read_multibody_section
 from dynco.features.noise.reader import read_noise
+from dynco.features.tables.reader import read_tables
 from dynco.features.ports.reader import is_port_connection, port_connection, \
     read_ports_section
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
                   "lyapunov", "operating_points", "discrete", "blocks", "discrete_variables",
-                  "events", "ports", "noise")
+                  "events", "ports", "noise", "tables")
 PARAMETER_KEYS = ("value", "unit", "doc")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal")
@@ -109,6 +110,7 @@ class _Model(NodeReader):
             if key != "model":
                 getattr(self, f"read_{key}")(model, node)
         files = [str(p) for p in self.stack[-1:]]
+        files += [t.source for t in model.tables.values() if t.source and t.source not in files]
         for component in model.components.values():
             files.extend(f for f in component.model.sources if f not in files)
             model.resolutions += component.model.resolutions
@@ -284,6 +286,9 @@ class _Model(NodeReader):
 
     def read_noise(self, model: ir.ModelIR, node: Node) -> None:
         model.noise = read_noise(self, node)
+
+    def read_tables(self, model: ir.ModelIR, node: Node) -> None:
+        model.tables = read_tables(self, node)
 
     def _choice(self, node: Node, key: str, choices: tuple[str, ...]) -> str:
         text = self.text(node, key).lower()

@@ -10,6 +10,7 @@ from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutpu
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
 from dynco.features.noise.flatten import lower_noise
+from dynco.features.tables.flatten import add_table_scales, with_tables
 from dynco.dsl.expr import names_in, symbol
 from dynco.dsl.ir import model as ir
 from dynco.features.events.flatten import add_prefixed_events
@@ -22,9 +23,10 @@ def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
+    tabulated = with_tables(lambda expr: expr, model.tables)
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
-        flat.outputs[name] = FlatOutput(name, expr, out.unit, out.loc)
+        flat.outputs[name] = FlatOutput(name, tabulated(expr), out.unit, out.loc)
     return flat
 
 
@@ -68,7 +70,8 @@ class _Flattener:
             connected: dict[str, tuple[sympy.Expr, ir.Connection]],
             overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
         """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
-        rename = _renamer(prefix)
+        rename = with_tables(_renamer(prefix), model.tables)
+        add_table_scales(self.flat, model.tables, prefix)
         param_values, start_values = overrides
         for name, par in model.parameters.items():
             value = param_values.get(name, rename(par.value))

@@ -23,7 +23,8 @@ from dynco.dsl.expr import symbol
 from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
-RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h", "dy_noise.h")
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h", "dy_noise.h",
+                   "dy_table.h")
 _CLOCK_OPERATIONS = Counter(mul=1)
 """The step's own time update, `(real)s->tick * DT` (the template's text, not an IR
 expression)."""
