@@ -9,6 +9,8 @@ import sympy
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
+from dynco.features.noise.flatten import lower_noise
+from dynco.features.tables.flatten import add_table_scales, with_tables
 from dynco.dsl.expr import names_in, symbol
 from dynco.dsl.ir import model as ir
 from dynco.features.events.flatten import add_prefixed_events
@@ -21,9 +23,10 @@ def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
+    tabulated = with_tables(lambda expr: expr, model.tables)
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
-        flat.outputs[name] = FlatOutput(name, expr, out.unit, out.loc)
+        flat.outputs[name] = FlatOutput(name, tabulated(expr), out.unit, out.loc)
     return flat
 
 
@@ -55,7 +58,8 @@ class _Flattener:
             connected: dict[str, tuple[sympy.Expr, ir.Connection]],
             overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
         """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
-        rename = _renamer(prefix)
+        rename = with_tables(_renamer(prefix), model.tables)
+        add_table_scales(self.flat, model.tables, prefix)
         param_values, start_values = overrides
         for name, par in model.parameters.items():
             value = param_values.get(name, rename(par.value))
@@ -92,6 +96,7 @@ class _Flattener:
         add_prefixed_events(self.flat.events, model.events, prefix, rename)
         if model.blocks:
             lower_blocks(self.flat, model.blocks, prefix, rename)
+        lower_noise(self.flat, model.noise, prefix, rename)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
         # after the components: a contradiction is then reported at the connect line
