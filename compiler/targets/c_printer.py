@@ -336,8 +336,11 @@ class CPrinter(C99CodePrinter):
 
     def _function_name(self, expr: sympy.Basic) -> str:
         """The C function a call of these arguments prints as, from sympy's printer on
-        stand-ins; only calls that print as `name(arg, ...)`."""
-        if not isinstance(expr, sympy.Function) or hasattr(expr, "precedence") or (
+        stand-ins; only C99's math functions (not dynco's own, printed by this class) that
+        print as `name(arg, ...)`."""
+        name = type(expr).__name__
+        if not isinstance(expr, sympy.Function) or name not in self.known_functions or \
+                f"_print_{name}" in CPrinter.__dict__ or hasattr(expr, "precedence") or (
                 isinstance(expr, sympy.Abs) and expr.args[0].is_integer is not False):
             raise _Indirect
         key = (expr.func, len(expr.args))
