@@ -8,7 +8,7 @@ from pathlib import Path
 from dynco.compiler.numbers import decimal_number
 from dynco.compiler.targets.embedded.cli import add_embedded_arguments, build_embedded_command
 from dynco.compiler.targets.fmu.cli import add_fmu_arguments, build_fmu_command
-from dynco.dsl.ir.solvers import LINEAR_SOLVERS
+from dynco.dsl.ir.solvers import LINEAR_SOLVERS, METHODS
 from dynco.dsl.source import DyncoError, SourceLoc
 
 EXIT_USER_ERROR = 2
@@ -73,6 +73,8 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--linear-solver", choices=LINEAR_SOLVERS,
                      help="the Newton iteration's linear solver (default: the experiment's, "
                      "else auto: by size and sparsity)")
+    sim.add_argument("--solver", choices=METHODS,
+                     help="the integrator (default: the experiment's solver)")
     sim.set_defaults(run=_simulate)
 
     analyze = sub.add_parser("analyze", help="operating point, linearisation, stability limits, "
@@ -108,6 +110,9 @@ def _parser() -> argparse.ArgumentParser:
                          "(repeatable): Bode diagram, step response or pole map")
     analyze.add_argument("--hz", action="store_true",
                          help="with --plot bode: frequency in Hz (default rad/s)")
+    analyze.add_argument("--frf", nargs="?", const="", metavar="LOW:HIGH[:N]",
+                         help="frequency response of the linearisation (magnitude, phase) "
+                         "over a band in rad/s, or Hz with --hz; bare: from the poles")
     analyze.add_argument("--lyapunov-exponents", action="store_true",
                          help="the flow's Lyapunov exponents from its variational equations, "
                          "by Householder QR (docs/analysis.md)")
@@ -143,6 +148,8 @@ def _sweep_parser(sub) -> argparse.ArgumentParser:
     sweep.add_argument("--seed", type=int, help="of the random samples")
     for flag in ("--stop-time", "--rtol", "--atol", "--output-interval"):
         sweep.add_argument(flag, type=decimal_number)
+    sweep.add_argument("--solver", choices=METHODS,
+                       help="the integrator (default: the experiment's solver)")
     sweep.add_argument("--output", type=Path, metavar="FILE.csv|FILE.parquet",
                        help="the table (default: <model>-sweep.csv)")
     where = sweep.add_mutually_exclusive_group()
@@ -164,7 +171,7 @@ def _sweep(args) -> int:
                   distribution=args.distribution, seed=args.seed, stop_time=args.stop_time,
                   rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
                   workers=args.workers, scheduler=args.scheduler, keep_runs=args.keep_runs,
-                  output=output, progress=True)
+                  output=output, progress=True, solver=args.solver)
     failed = failures(table)
     for line in failed:
         _progress(f"failed: {line}")
@@ -255,7 +262,7 @@ def _simulate(args) -> int:
                      rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
                      progress=_progress, outputs_only=args.outputs_only,
                      max_rows=args.max_rows, linear_solver=args.linear_solver,
-                     timings=timings)
+                     timings=timings, solver=args.solver)
     _print_timings(timings)
     _progress(f"wrote {output}")
     if args.plot:
@@ -284,15 +291,24 @@ def _analyze(args) -> int:
                      inputs=args.inputs, outputs=args.outputs,
                      stability_limit=args.stability_limit, time_budget=args.time_budget,
                      lyapunov=args.lyapunov, auto=args.auto, sample_time=args.sample_time,
-                     regressor=args.regressor, unknown=args.unknown, progress=_progress)
+                     regressor=args.regressor, unknown=args.unknown, progress=_progress,
+                     frf=_frf_band(args))
     print(json.dumps(report.to_json(), indent=2) if args.json else report.to_text(), end="",
           flush=True)
     for kind, file in args.plot:
         from dynco.compiler.analysis.plot import plot_linearisation
         _make_folder(Path(file).parent)
-        plot_linearisation(report.linearisation, kind, Path(file), hz=args.hz)
+        plot_linearisation(report.linearisation, kind, Path(file), hz=args.hz,
+                           response=report.frf)
         _progress(f"wrote {file}")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
+
+
+def _frf_band(args):
+    if args.frf is None:
+        return None
+    from dynco.compiler.analysis.frf import parse_band
+    return parse_band(args.frf, hz=args.hz)
 
 
 def _lyapunov_exponents(args) -> int:

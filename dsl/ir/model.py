@@ -8,6 +8,8 @@ import sympy
 from dynco.dsl.expr import names_in
 from dynco.dsl.ir.analysis import LyapunovSection, OperatingPoint
 from dynco.features.blocks.ir import LinearBlock
+from dynco.features.noise.ir import NoiseSignal
+from dynco.features.tables.ir import Table
 from dynco.dsl.ir.embedded import EmbeddedSection
 from dynco.dsl.resolve import Resolution
 from dynco.dsl.source import SourceLoc
@@ -162,6 +164,10 @@ class ModelIR:
     """Linear transfer-function and state-space blocks (features/blocks/ir.py)."""
     events: EventsIR = field(default_factory=EventsIR)
     """Discrete variables and `when` clauses (features/events/ir.py)."""
+    noise: dict[str, NoiseSignal] = field(default_factory=dict)
+    """Band-limited random signals (features/noise/ir.py)."""
+    tables: dict[str, Table] = field(default_factory=dict)
+    """Lookup tables (features/tables/ir.py)."""
 
     def outputs_used(self) -> dict[str, set[str]]:
         """For each output, the other outputs its expression uses."""
@@ -182,5 +188,7 @@ class ModelIR:
             names.update(self.multibody.signal_names())
         names.update({name: st.loc for name, st in self.discrete_states().items()})
         names.update({b.output: b.output_loc for b in self.blocks.values()})
+        names.update({name: signal.loc for name, signal in self.noise.items()})
+        names.update({name: table.loc for name, table in self.tables.items()})
         names.update(self.events.signal_names())
         return names

@@ -10,6 +10,8 @@ from dynco.dsl.names import check_identifier, check_model_name, check_new_name
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate.analysis import validate_analysis_sections
 from dynco.features.blocks.validate import validate_blocks
+from dynco.features.noise.validate import validate_noise
+from dynco.features.tables.validate import check_lookups, validate_tables
 from dynco.features.events.validate import validate_events
 from dynco.features.multibody.validate import validate_multibody
 from dynco.features.ports.validate import port_member_kind, port_name_hint, \
@@ -41,6 +43,10 @@ def member_kind(model: ir.ModelIR, dotted: str) -> str | None:
         return "discrete state"
     if any(block.output == head for block in model.blocks.values()):
         return "block output"
+    if head in model.noise:
+        return "noise signal"
+    if head in model.tables:
+        return "table"
     if model.multibody is not None and model.multibody.member_kind(head):
         return model.multibody.member_kind(head)
     return model.events.member_kind(head)
@@ -69,6 +75,8 @@ class _Validator:
                         _declared(model) | {name: st.loc for name, st in
                                             model.discrete_states().items()})
         validate_blocks(model, self.expression)
+        validate_noise(model, _require_parameters)
+        validate_tables(model)
         validate_analysis_sections(model, member_kind)
 
     def declarations(self, model: ir.ModelIR) -> None:
@@ -142,6 +150,7 @@ class _Validator:
             raise DyncoError(f"pre() outside an event, in {what}", loc,
                              "pre(x) is the value just before an event: use it in an "
                              "event's `set:` only")
+        check_lookups(model, expr, loc, what)
         for name in sorted(names_in(expr)):
             kind = member_kind(model, name)
             if kind is None or kind in ("component", "port"):
@@ -166,10 +175,12 @@ class _Validator:
                     raise DyncoError(f"component {name!r} ({sub.name}) has no parameter {key!r}",
                                      override.loc, _choices(sub.parameters))
                 _require_parameters(override.value, model, override.loc, f"{name}.{key}")
+            states = {**sub.states, **({**sub.multibody.coordinates, **sub.multibody.speeds}
+                                       if sub.multibody else {})}
             for key, override in component.starts.items():
-                if key not in sub.states:
+                if key not in states:
                     raise DyncoError(f"component {name!r} ({sub.name}) has no state {key!r}",
-                                     override.loc, _choices(sub.states))
+                                     override.loc, _choices(states))
                 _require_parameters(override.value, model, override.loc, f"start of {name}.{key}")
 
     def connections(self, model: ir.ModelIR) -> None:

@@ -20,13 +20,15 @@ from dynco.dsl.shapes import Shape, parse_scalar, parse_shaped_equation
 from dynco.dsl.yaml_guard import compose_file
 from dynco.features.events.reader import read_discrete_variables, read_events
 from dynco.features.multibody.reader import read_multibody_section
+from dynco.features.noise.reader import read_noise
+from dynco.features.tables.reader import read_tables
 from dynco.features.ports.reader import is_port_connection, port_connection, \
     read_ports_section
 
 TOP_LEVEL_KEYS = ("model", "doc", "parameters", "inputs", "states", "variables", "outputs",
                   "equations", "components", "connect", "experiment", "multibody", "embedded",
                   "lyapunov", "operating_points", "discrete", "blocks", "discrete_variables",
-                  "events", "ports")
+                  "events", "ports", "noise", "tables")
 PARAMETER_KEYS = ("value", "unit", "doc", "shape")
 INPUT_KEYS = ("value", "unit", "doc")
 STATE_KEYS = ("start", "unit", "doc", "nominal", "shape", "symmetric")
@@ -115,6 +117,7 @@ class _Model(NodeReader):
             if key != "model":
                 getattr(self, f"read_{key}")(model, node)
         files = [str(p) for p in self.stack[-1:]]
+        files += [t.source for t in model.tables.values() if t.source and t.source not in files]
         for component in model.components.values():
             files.extend(f for f in component.model.sources if f not in files)
             model.resolutions += component.model.resolutions
@@ -134,15 +137,25 @@ class _Model(NodeReader):
                value_key: str, what: str) -> tuple[Shape, sympy.ImmutableMatrix]:
         """A shaped declaration's shape and value, its elements' names checked free."""
         shape = read_shape(self, fields, name)
+        if what == "parameter" and "value" not in fields:
+            raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
+                             "write `value: [[...], ...]` (rows) or a matrix expression")
         value = read_matrix_value(self, fields.get(value_key), shape, self.shapes,
                                   f"{value_key} of {what} {name}")
         declared = {**model.parameters, **model.states, **model.variables, **self.shapes}
-        for _, _, element in shape.elements(name):
+        for element in [name] + [element for _, _, element in shape.elements(name)]:
             if element in declared:
-                raise DyncoError(f"{name!r} has the element {element!r}, which is declared "
-                                 "too", self.loc(key_node), "rename one of them")
+                raise DyncoError(f"{name!r} is shaped and {element!r} is declared too",
+                                 self.loc(key_node), "rename one of them")
         self.shapes[name] = shape
         return shape, value
+
+    def check_not_shaped(self, name: str, key_node: Node) -> None:
+        """A scalar declaration may not reuse a shaped name (which expressions read as its
+        matrix)."""
+        if name in self.shapes:
+            raise DyncoError(f"{name!r} is shaped and {name!r} is declared too",
+                             self.loc(key_node), "rename one of them")
 
     def read_parameters(self, model: ir.ModelIR, node: Node) -> None:
         for name, key_node, value in self.entries(node, "parameters"):
@@ -154,6 +167,7 @@ class _Model(NodeReader):
                         element, values[i, j], self.unit(fields, name), self.doc(fields, name),
                         self.loc(key_node))
                 continue
+            self.check_not_shaped(name, key_node)
             if "value" not in fields:
                 raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
                                  "write `value: <number>`")
@@ -181,6 +195,7 @@ class _Model(NodeReader):
             if "symmetric" in fields:
                 raise DyncoError(f"state {name!r} is symmetric but has no shape",
                                  self.loc(fields["symmetric"]), "add `shape: [n, n]`")
+            self.check_not_shaped(name, key_node)
             start = self.value_expr(fields, "start", f"state {name}")
             model.states[name] = ir.State(
                 name, sympy.Integer(0) if start is None else start,
@@ -193,6 +208,7 @@ class _Model(NodeReader):
             if "shape" in fields:
                 self.read_shaped_variable(model, name, key_node, fields)
                 continue
+            self.check_not_shaped(name, key_node)
             expr = self.expression(fields["expr"], f"variable {name}") if "expr" in fields else None
             model.variables[name] = ir.Variable(
                 name, expr, self.unit(fields, name), self.doc(fields, name), self.loc(key_node),
@@ -342,6 +358,12 @@ class _Model(NodeReader):
 
     def read_blocks(self, model: ir.ModelIR, node: Node) -> None:
         model.blocks = read_blocks(self, node)
+
+    def read_noise(self, model: ir.ModelIR, node: Node) -> None:
+        model.noise = read_noise(self, node)
+
+    def read_tables(self, model: ir.ModelIR, node: Node) -> None:
+        model.tables = read_tables(self, node)
 
     def _choice(self, node: Node, key: str, choices: tuple[str, ...]) -> str:
         text = self.text(node, key).lower()

@@ -25,10 +25,11 @@ from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
+from dynco.features.multibody.composite import CompositeTree
 from dynco.features.multibody.constraints import apply_constraints
 from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot,
-                                              elementary_rotation, mat_mat, mat_vec, scale,
-                                              transpose)
+                                              mat_mat, mat_vec, scale, step_axis,
+                                              step_rotation, transpose)
 
 SINGULAR_CONDITION = 1e12
 PREFIX = "dy_mb."
@@ -73,6 +74,8 @@ class _Motion:
     orientation: Mat | None = None
     position: Vec | None = None
     """World orientation A_0F and world position of the origin, made when needed."""
+    introduced: frozenset[int] = frozenset()
+    """The speeds that enter here: the joint's, not carried from the parent."""
 
 
 class _Jourdain:
@@ -92,6 +95,8 @@ class _Jourdain:
         self.kinematic_rows: list[tuple[mb.Speed, sympy.Expr]] = []
         self.mass: dict[tuple[int, int], sympy.Expr] = {}
         self.forces: list[sympy.Expr] = [ZERO] * len(self.speeds)
+        self.tree: CompositeTree | None = None
+        """Where the speeds enter at one frame each: M and Q by composite bodies."""
 
     # -- named intermediate quantities ---------------------------------------------
     def define(self, name: str, expr: sympy.Expr) -> sympy.Expr:
@@ -138,9 +143,9 @@ class _Jourdain:
         for step in reversed(frame.rotations):
             # omega_rel in this frame's components: each angle rate about its own axis,
             # carried through the rotations that follow it
-            axis_in_frame = rotation[step.axis]
+            axis_in_frame = step_axis(step.axis, step.direction, rotation)
             relative_omega = add(relative_omega, scale(self.rate(step.angle), axis_in_frame))
-            rotation = mat_mat(elementary_rotation(step.axis, step.angle), rotation)
+            rotation = mat_mat(step_rotation(step.axis, step.direction, step.angle), rotation)
         rotation = self.define_mat(f"{frame.name}.R", rotation)
         offset = frame.translation
         offset_rate = self.rate_vec(offset)
@@ -177,7 +182,8 @@ class _Jourdain:
             scale(sympy.Integer(2), cross(parent.omega, offset_rate)),
             self.rate_vec(offset_rate))))
         return _Motion(rotation, omega, velocity, omega_partials, velocity_partials,
-                       alpha_rest, accel_rest)
+                       alpha_rest, accel_rest,
+                       introduced=frozenset(relative_partials.keys() | offset_partials.keys()))
 
     def require_trivial(self, frame: mb.Frame, rates: tuple[sympy.Expr, ...]) -> None:
         placeholders = set(self.placeholders.values())
@@ -217,7 +223,8 @@ class _Jourdain:
         omega, velocity = tuple(vectors[True]), tuple(vectors[False])
         accel_rest = self.define_vec(f"{frame.name}.accR", cross(omega, velocity))  # type: ignore
         return _Motion(rotation, omega, velocity, partials[True], partials[False],  # type: ignore
-                       ZERO_VEC, accel_rest)
+                       ZERO_VEC, accel_rest,
+                       introduced=frozenset(partials[True].keys() | partials[False].keys()))
 
     def require_zero(self, frame: mb.Frame, angular: bool, axis: int,
                      component: sympy.Expr) -> None:
@@ -255,12 +262,16 @@ class _Jourdain:
 
     # -- Jourdain -----------------------------------------------------------------
     def assemble(self) -> None:
+        self.tree = CompositeTree.of(self)
         for body in self.system.bodies.values():
             self.add_body(body)
         for force in self.system.forces:
             self.add_force(force)
         for spring in self.system.springs:
             self.add_spring(spring)
+        if self.tree is not None:
+            self.mass = self.tree.mass_matrix()
+            self.forces = self.tree.generalized_forces()
 
     def point_partials(self, frame: str, point: Vec) -> dict[int, Vec]:
         motion = self.motion(frame)
@@ -269,6 +280,10 @@ class _Jourdain:
                 for p in motion.velocity_partials.keys() | motion.omega_partials.keys()}
 
     def add_body(self, body: mb.Body) -> None:
+        linear, angular = self.inertial_loads(body)
+        if self.tree is not None:
+            self.tree.add_load(body.frame, body.cg, linear, angular)
+            return
         motion = self.motion(body.frame)
         name = f"{body.frame}.{body.name}"
         cg_partials = {p: self.define_vec(f"{name}.dvc{p}", v)
@@ -282,6 +297,12 @@ class _Jourdain:
                 term = body.mass * dot(cg_partials.get(p, ZERO_VEC), cg_partials.get(q, ZERO_VEC))
                 term += dot(motion.omega_partials.get(p, ZERO_VEC), inertia_omega.get(q, ZERO_VEC))
                 self.mass[p, q] = self.mass.get((p, q), ZERO) + term
+        self.add_generalized(cg_partials, motion.omega_partials, linear, angular)
+
+    def inertial_loads(self, body: mb.Body) -> tuple[Vec, Vec]:
+        """Gravity less m a_cg, and -(Theta alpha_R + omega x Theta omega), in frame components."""
+        motion = self.motion(body.frame)
+        name = f"{body.frame}.{body.name}"
         omega = motion.omega
         cg_accel = add(motion.accel_rest, cross(motion.alpha_rest, body.cg),
                        cross(omega, cross(omega, body.cg)))
@@ -291,7 +312,7 @@ class _Jourdain:
         linear = self.define_vec(f"{name}.F", add(applied, scale(-body.mass, cg_accel)))
         angular = self.define_vec(f"{name}.T", scale(-1, add(
             mat_vec(body.inertia, motion.alpha_rest), cross(omega, mat_vec(body.inertia, omega)))))
-        self.add_generalized(cg_partials, motion.omega_partials, linear, angular)
+        return linear, angular
 
     def add_generalized(self, point_partials: dict[int, Vec], omega_partials: dict[int, Vec],
                         force: Vec, torque: Vec) -> None:
@@ -302,6 +323,9 @@ class _Jourdain:
     def add_load(self, frame: str, point: Vec, force: Vec, torque: Vec) -> None:
         """Force and torque (frame components) at `point` of `frame`."""
         if frame == mb.WORLD:
+            return
+        if self.tree is not None:
+            self.tree.add_load(frame, point, force, torque)
             return
         self.add_generalized(self.point_partials(frame, point), self.motion(frame).omega_partials,
                              force, torque)

@@ -13,6 +13,7 @@ from dynco.compiler.phases.derive.program import program_blocks
 from dynco.compiler.phases.derive.residual import residual_model
 from dynco.compiler.phases.derive.sparsity import jacobian_code, jacobian_nonzeros, pattern_of
 from dynco.compiler.phases.derive.switching import Switching, frozen_switches, switch_events
+from dynco.compiler.phases.derive.unused import without_unused_assignments
 from dynco.dsl.expr import symbol
 from dynco.dsl.source import DyncoError
 
@@ -24,6 +25,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     recorded = recorded_columns(ode)
     if ode.implicit is not None:
         return _residual_model(ode, recorded, switching)
+    ode = without_unused_assignments(ode, [e for _, e in recorded])
     switches = frozen_switches(ode) if switching else None
     frozen = ode if switches is None else switches.system
     indicators = None

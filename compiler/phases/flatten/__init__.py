@@ -9,6 +9,8 @@ import sympy
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
+from dynco.features.noise.flatten import lower_noise
+from dynco.features.tables.flatten import add_table_scales, with_tables
 from dynco.dsl.expr import names_in, symbol
 from dynco.dsl.ir import model as ir
 from dynco.features.events.flatten import add_prefixed_events
@@ -21,9 +23,10 @@ def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
+    tabulated = with_tables(lambda expr: expr, model.tables)
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
-        flat.outputs[name] = FlatOutput(name, expr, out.unit, out.loc)
+        flat.outputs[name] = FlatOutput(name, tabulated(expr), out.unit, out.loc)
     return flat
 
 
@@ -36,18 +39,6 @@ def _outputs_in_model_names(model: ir.ModelIR) -> dict[str, sympy.Expr]:
         exprs[name] = model.outputs[name].expr.xreplace(
             {symbol(u): exprs[u] for u in used[name]})
     return {name: exprs[name] for name in model.outputs}
-
-
-def _outputs_used_in_equations(model: ir.ModelIR) -> list[str]:
-    """Top-level outputs that equations or variables read: those are values of the model
-    too, not only CSV columns (a component's outputs always are)."""
-    used: set[str] = set()
-    for eq in model.equations:
-        used |= names_in(eq.lhs) | names_in(eq.rhs)
-    for var in model.variables.values():
-        if var.expr is not None:
-            used |= names_in(var.expr)
-    return [name for name in model.outputs if name in used]
 
 
 def _renamer(prefix: str):
@@ -67,7 +58,8 @@ class _Flattener:
             connected: dict[str, tuple[sympy.Expr, ir.Connection]],
             overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
         """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
-        rename = _renamer(prefix)
+        rename = with_tables(_renamer(prefix), model.tables)
+        add_table_scales(self.flat, model.tables, prefix)
         param_values, start_values = overrides
         for name, par in model.parameters.items():
             value = param_values.get(name, rename(par.value))
@@ -83,8 +75,7 @@ class _Flattener:
             start = None if var.start is None else rename(var.start)
             self.flat.variables[prefix + name] = FlatVariable(prefix + name, expr, var.unit,
                                                               var.doc, var.loc, start=start)
-        for name in model.outputs.keys() if prefix else _outputs_used_in_equations(model):
-            out = model.outputs[name]
+        for name, out in model.outputs.items():  # values of the model, as columns too
             self.flat.variables[prefix + name] = FlatVariable(
                 prefix + name, rename(out.expr), out.unit, "", out.loc, alias=True)
         for var in port_variables(model.ports, prefix):
@@ -105,6 +96,7 @@ class _Flattener:
         add_prefixed_events(self.flat.events, model.events, prefix, rename)
         if model.blocks:
             lower_blocks(self.flat, model.blocks, prefix, rename)
+        lower_noise(self.flat, model.noise, prefix, rename)
         for comp_name, component in model.components.items():
             self.add_component(prefix, comp_name, component, model.connections, rename)
         # after the components: a contradiction is then reported at the connect line

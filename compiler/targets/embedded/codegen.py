@@ -23,7 +23,8 @@ from dynco.dsl.expr import symbol
 from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
-RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h")
+RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h", "dy_noise.h",
+                   "dy_table.h")
 _CLOCK_OPERATIONS = Counter(mul=1)
 """The step's own time update, `(real)s->tick * DT` (the template's text, not an IR
 expression)."""
@@ -75,6 +76,9 @@ class EmbeddedCode:
     runtime: tuple[str, ...] = RUNTIME_HEADERS
     input_names: list[str] = field(default_factory=list)
     output_names: list[str] = field(default_factory=list)
+    outputs_evaluate: bool = True
+    """Whether the outputs run the program (they read its values, or keep its loops'
+    guesses current); outputs of states, inputs and parameters alone do not."""
 
     def step_costs(self, runtime: dict[str, Counter]) -> tuple[list[FunctionCost], Counter]:
         """The functions one step calls, and the integration method's own arithmetic.
@@ -98,7 +102,8 @@ class EmbeddedCode:
             else:
                 jacobian = self.operations["jacobian"]
             functions.append(FunctionCost("jacobian", calls["jac"], jacobian))
-        functions.append(FunctionCost("outputs", 1, self.operations["outputs"] + evaluate))
+        functions.append(FunctionCost("outputs", 1, self.operations["outputs"]
+                                      + (evaluate if self.outputs_evaluate else Counter())))
         for name in ("discrete_update", "events"):  # counted in every step: the worst case
             if name in self.operations:
                 functions.append(FunctionCost(name, 1, self.operations[name]))
@@ -208,10 +213,12 @@ class _Generator:
         upper = self.stem.upper()
         rhs = self.block(self.model.rhs, "xdot[{slot}]")
         program = self._program_context()
-        fd = self._fd_context() if program is not None and opts.implicit_method else None
-        jac = self.block(self.model.jacobian, "J[{slot}]") \
-            if opts.implicit_method and program is None else None
+        analytic = self._analytic_jacobian()
+        jac = self.block(analytic, "J[{slot}]") if analytic is not None else None
+        fd = self._fd_context() if opts.implicit_method and program is not None and jac is None \
+            else None
         outputs = self.block(self.output_block(), "y->{slot}")
+        outputs["evaluate"] = program is not None and (outputs["uses_v"] or bool(program["loops"]))
         start = self.block(self.model.start, "x[{slot}]")
         clock = f"({self.stem}_real)s->tick * {upper}_DT"
         discrete_names = self.model.layout.names[DISCRETE]
@@ -270,7 +277,8 @@ class _Generator:
             operations["events"] = context["events"]["operations"]
         return EmbeddedCode(self.stem, files, operations,
                             input_names=[p.name for p in self.inputs],
-                            output_names=list(self.output_names))
+                            output_names=list(self.output_names),
+                            outputs_evaluate=outputs["evaluate"])
 
     def _holds(self, slot) -> bool:
         """What the loop's structs hold: states, parameters, inputs, discrete states and
@@ -299,13 +307,39 @@ class _Generator:
         return {"newton_rtol": self.printer.number(rtol),
                 "newton_atol": self.printer.number(NEWTON_FRACTION * float(experiment.atol))}
 
+    def _solved_implicitly(self) -> list[int]:
+        """The states whose Jacobian block the method forms: the implicit ones, or all."""
+        return self.implicit or list(range(self.n))
+
+    def _block_slot(self) -> dict[tuple[int, int], int]:
+        """(row, column) of df/dx -> its slot in the method's column-major block."""
+        index = self._solved_implicitly()
+        m = len(index)
+        return {(r, c): i + m * j for j, c in enumerate(index) for i, r in enumerate(index)}
+
+    def _analytic_jacobian(self) -> CodeBlock | None:
+        """The Jacobian block the method solves, as code: the derived Jacobian's entries,
+        or, for a program, the chain rule along its assignments where the implicit rows
+        reach no solve (partial implicit Euler's lags); None: forward differences."""
+        if not self.options.implicit_method:
+            return None
+        if self.model.program is None:
+            block = self._block_slot()
+            slots = {r + self.n * c: slot for (r, c), slot in block.items()}
+            return _select(self.model.jacobian, slots)
+        if self.options.method != "linearly-implicit-euler":
+            return None  # every row implicit: the speeds' rows go through M
+        return embedded_program.block_jacobian(self.model, self._solved_implicitly())
+
     def _fd_context(self) -> dict:
         """The difference Jacobian's column groups as flat C arrays, and its increments."""
-        groups = embedded_program.fd_groups(self.model, self.implicit or list(range(self.n)))
+        groups = embedded_program.fd_groups(self.model, self._solved_implicitly())
         columns = [c for group_columns, _ in groups for c in group_columns]
         entries = [e for _, group_entries in groups for e in group_entries]
+        block = self._block_slot()
         return dict(
             groups=len(groups), columns=columns, entries=entries,
+            slots=[block[e] for e in entries],
             column_start=_offsets([len(c) for c, _ in groups]),
             entry_start=_offsets([len(e) for _, e in groups]),
             scale=[self.printer.number(float(s.nominal)) for s in self.model.states],
@@ -363,13 +397,6 @@ def _offsets(sizes: list[int]) -> list[int]:
 def _select(block: CodeBlock, slots: dict[int, str]) -> CodeBlock:
     """The results of `block` in `slots`, renamed, with only the temporaries they need."""
     results = [(slots[slot], e) for slot, e in block.results if slot in slots]
-    needed: set[sympy.Symbol] = set()
-    pending = set().union(*(e.free_symbols for _, e in results)) if results else set()
-    definitions = dict(block.temporaries)
-    while pending:
-        sym = pending.pop()
-        if sym in definitions and sym not in needed:
-            needed.add(sym)
-            pending |= definitions[sym].free_symbols
+    needed = embedded_program.needed(dict(block.temporaries), [e for _, e in results])
     return CodeBlock([(s, e) for s, e in block.temporaries if s in needed], results)
 
