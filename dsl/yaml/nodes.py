@@ -3,12 +3,15 @@ from __future__ import annotations
 
 import difflib
 import math
+from typing import Callable, TypeVar
 
 from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, Node, ScalarNode
 
 from dynco.dsl.expr import evaluate_constant, parse_expression
 from dynco.dsl.source import DyncoError, LocatedText, SourceLoc
+
+T = TypeVar("T")
 
 
 def node_loc(file: str, node: Node) -> SourceLoc:
@@ -49,6 +52,16 @@ class NodeReader:
             out.append((key, key_node, value_node))
         return out
 
+    def mapping(self, node: Node, what: str, allowed: tuple[str, ...]) -> dict[str, Node]:
+        """A mapping's value nodes by key, keys unique and among `allowed`."""
+        return {key: value for key, _, value in self.entries(node, what, allowed)}
+
+    def named(self, node: Node, section: str,
+              read: Callable[["NodeReader", str, SourceLoc, Node], T]) -> dict[str, T]:
+        """A section of named declarations, each read by `read(reader, name, loc, node)`."""
+        return {name: read(self, name, self.loc(key_node), value)
+                for name, key_node, value in self.entries(node, section)}
+
     def scalar(self, node: Node, what: str):
         if not isinstance(node, ScalarNode):
             raise DyncoError(f"{what} must be a single value, not a list or mapping",
@@ -74,7 +87,7 @@ class NodeReader:
                ) -> tuple[dict[str, Node], SourceLoc]:
         """A declaration's fields; a bare scalar is shorthand for the field `shorthand`."""
         if isinstance(node, MappingNode):
-            return {key: value for key, _, value in self.entries(node, what, allowed)}, self.loc(node)
+            return self.mapping(node, what, allowed), self.loc(node)
         if isinstance(node, ScalarNode) and node.tag.endswith("null"):
             return {}, self.loc(node)
         return {shorthand: node}, self.loc(node)

@@ -32,13 +32,12 @@ DISCRETIZATIONS = ("zoh", "tustin", "none")
 
 
 def read_blocks(reader: NodeReader, node: Node) -> dict[str, LinearBlock]:
-    return {name: _block(reader, name, reader.loc(key_node), value)
-            for name, key_node, value in reader.entries(node, "blocks")}
+    return reader.named(node, "blocks", _block)
 
 
 def _block(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> LinearBlock:
     what = f"block {name}"
-    fields = {key: value for key, _, value in reader.entries(node, what, BLOCK_KEYS)}
+    fields = reader.mapping(node, what, BLOCK_KEYS)
     for key in ("input", "output"):
         if key not in fields:
             raise DyncoError(f"{what} has no `{key}`", loc,

@@ -32,7 +32,7 @@ def read_events(reader: NodeReader, node: Node, events: EventsIR) -> None:
 
 
 def _event(reader: NodeReader, node: Node) -> Event:
-    fields = {key: value for key, _, value in reader.entries(node, "an event", EVENT_KEYS)}
+    fields = reader.mapping(node, "an event", EVENT_KEYS)
     if "when" not in fields:
         raise DyncoError("an event needs `when: <comparison>`", reader.loc(node), _WHEN_HINT)
     text = reader.text(fields["when"], "the `when` condition")

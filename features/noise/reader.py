@@ -23,13 +23,12 @@ _EXAMPLE = "e.g. `F: {band: [14, 28], rms: 2.5, seed: 7, unit: N}` (band in Hz)"
 
 
 def read_noise(reader: NodeReader, node: Node) -> dict[str, NoiseSignal]:
-    return {name: _signal(reader, name, reader.loc(key_node), value)
-            for name, key_node, value in reader.entries(node, "noise")}
+    return reader.named(node, "noise", _signal)
 
 
 def _signal(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> NoiseSignal:
     what = f"noise signal {name}"
-    fields = {key: value for key, _, value in reader.entries(node, what, NOISE_KEYS)}
+    fields = reader.mapping(node, what, NOISE_KEYS)
     for key in ("band", "rms"):
         if key not in fields:
             raise DyncoError(f"{what} has no `{key}`", loc, _EXAMPLE)

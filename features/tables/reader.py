@@ -29,13 +29,12 @@ _EXAMPLE = ("e.g. `torque: {x: [0, 100, 200], y: [0, 50, 40], unit: N*m}`, or "
 
 
 def read_tables(reader: NodeReader, node: Node) -> dict[str, Table]:
-    return {name: _table(reader, name, reader.loc(key_node), value)
-            for name, key_node, value in reader.entries(node, "tables")}
+    return reader.named(node, "tables", _table)
 
 
 def _table(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> Table:
     what = f"table {name}"
-    fields = {key: value for key, _, value in reader.entries(node, what, TABLE_KEYS)}
+    fields = reader.mapping(node, what, TABLE_KEYS)
     table = Table(name, [], [], _interpolation(reader, fields, what), loc,
                   doc=reader.doc(fields, what))
     for key in ("x_unit", "y_unit", "unit"):
