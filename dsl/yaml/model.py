@@ -134,8 +134,8 @@ class _Model(NodeReader):
         return parse_scalar(self.text(node, what), self.loc(node), self.shapes, numeric)
 
     def shaped(self, model: ir.ModelIR, name: str, key_node: Node, fields: dict[str, Node],
-               value_key: str, what: str) -> tuple[Shape, sympy.ImmutableMatrix]:
-        """A shaped declaration's shape and value, its elements' names checked free."""
+               value_key: str, what: str) -> list[tuple[str, sympy.Expr]]:
+        """A shaped declaration's (element name, value) pairs, the names checked free."""
         shape = read_shape(self, fields, name)
         if what == "parameter" and "value" not in fields:
             raise DyncoError(f"parameter {name!r} has no value", self.loc(key_node),
@@ -148,7 +148,7 @@ class _Model(NodeReader):
                 raise DyncoError(f"{name!r} is shaped and {element!r} is declared too",
                                  self.loc(key_node), "rename one of them")
         self.shapes[name] = shape
-        return shape, value
+        return [(element, value[i, j]) for i, j, element in shape.elements(name)]
 
     def check_not_shaped(self, name: str, key_node: Node) -> None:
         """A scalar declaration may not reuse a shaped name (which expressions read as its
@@ -161,10 +161,10 @@ class _Model(NodeReader):
         for name, key_node, value in self.entries(node, "parameters"):
             fields, loc = self.fields(value, f"parameter {name}", PARAMETER_KEYS, "value")
             if "shape" in fields:
-                shape, values = self.shaped(model, name, key_node, fields, "value", "parameter")
-                for i, j, element in shape.elements(name):
+                for element, value in self.shaped(model, name, key_node, fields, "value",
+                                                  "parameter"):
                     model.parameters[element] = ir.Parameter(
-                        element, values[i, j], self.unit(fields, name), self.doc(fields, name),
+                        element, value, self.unit(fields, name), self.doc(fields, name),
                         self.loc(key_node))
                 continue
             self.check_not_shaped(name, key_node)
@@ -186,10 +186,9 @@ class _Model(NodeReader):
         for name, key_node, value in self.entries(node, "states"):
             fields, _ = self.fields(value, f"state {name}", STATE_KEYS, "start")
             if "shape" in fields:
-                shape, starts = self.shaped(model, name, key_node, fields, "start", "state")
-                for i, j, element in shape.elements(name):
+                for element, start in self.shaped(model, name, key_node, fields, "start", "state"):
                     model.states[element] = ir.State(
-                        element, starts[i, j], self.unit(fields, name), self.doc(fields, name),
+                        element, start, self.unit(fields, name), self.doc(fields, name),
                         self.loc(key_node), self.nominal(fields, name))
                 continue
             if "symmetric" in fields:
@@ -219,10 +218,9 @@ class _Model(NodeReader):
         if "expr" not in fields or "start" in fields:
             raise DyncoError(f"the shaped variable {name!r} needs `expr:` (and no `start:`)",
                              self.loc(key_node), "define it, e.g. expr: diag(0, g^2)")
-        shape, values = self.shaped(model, name, key_node, fields, "expr", "variable")
-        for i, j, element in shape.elements(name):
+        for element, expr in self.shaped(model, name, key_node, fields, "expr", "variable"):
             model.variables[element] = ir.Variable(
-                element, values[i, j], self.unit(fields, name), self.doc(fields, name),
+                element, expr, self.unit(fields, name), self.doc(fields, name),
                 self.loc(key_node))
 
     def read_outputs(self, model: ir.ModelIR, node: Node) -> None:

@@ -56,6 +56,14 @@ class NodeReader:
         """A mapping's value nodes by key, keys unique and among `allowed`."""
         return {key: value for key, _, value in self.entries(node, what, allowed)}
 
+    @staticmethod
+    def require(fields: dict[str, Node], keys: tuple[str, ...], what: str, loc: SourceLoc,
+                hint: str) -> None:
+        """A located error naming the first of `keys` missing from a declaration's fields."""
+        for key in keys:
+            if key not in fields:
+                raise DyncoError(f"{what} has no `{key}`", loc, hint)
+
     def named(self, node: Node, section: str,
               read: Callable[["NodeReader", str, SourceLoc, Node], T]) -> dict[str, T]:
         """A section of named declarations, each read by `read(reader, name, loc, node)`."""

@@ -38,11 +38,9 @@ def read_blocks(reader: NodeReader, node: Node) -> dict[str, LinearBlock]:
 def _block(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> LinearBlock:
     what = f"block {name}"
     fields = reader.mapping(node, what, BLOCK_KEYS)
-    for key in ("input", "output"):
-        if key not in fields:
-            raise DyncoError(f"{what} has no `{key}`", loc,
-                             "write e.g. `input: e, output: u` (signal names or, for the "
-                             "input, an expression)")
+    reader.require(fields, ("input", "output"), what, loc,
+                   "write e.g. `input: e, output: u` (signal names or, for the input, an "
+                   "expression)")
     inp = reader.fields(fields["input"], f"input of {what}", INPUT_KEYS, "expr")[0]
     out = reader.fields(fields["output"], f"output of {what}", OUTPUT_KEYS, "name")[0]
     for part, key, given in (("input", "expr", inp), ("output", "name", out)):

@@ -29,9 +29,7 @@ def read_noise(reader: NodeReader, node: Node) -> dict[str, NoiseSignal]:
 def _signal(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> NoiseSignal:
     what = f"noise signal {name}"
     fields = reader.mapping(node, what, NOISE_KEYS)
-    for key in ("band", "rms"):
-        if key not in fields:
-            raise DyncoError(f"{what} has no `{key}`", loc, _EXAMPLE)
+    reader.require(fields, ("band", "rms"), what, loc, _EXAMPLE)
     low, high = _band(reader, fields["band"], what)
     return NoiseSignal(
         name, low, high, reader.expression(fields["rms"], f"rms of {what}"),

@@ -71,9 +71,7 @@ def _numbers(reader: NodeReader, node: Node, what: str) -> list[float]:
 
 def _inline(reader: NodeReader, fields: dict[str, Node], table: Table, loc: SourceLoc) -> None:
     what = f"table {table.name}"
-    for key in ("x", "y"):
-        if key not in fields:
-            raise DyncoError(f"{what} has no `{key}`", loc, _EXAMPLE)
+    reader.require(fields, ("x", "y"), what, loc, _EXAMPLE)
     table.x = _numbers(reader, fields["x"], f"x of {what}")
     second = _numbers(reader, fields["y"], f"y of {what}")
     if "z" not in fields:
