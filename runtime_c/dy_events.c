@@ -133,6 +133,15 @@ void dy_events_roots(const dy_model *m, double t, const double *x, const double 
             g[k] = 1.0;
 }
 
+int *dy_events_directions(const dy_model *m)
+{
+    int *direction = malloc((size_t)m->n_events * sizeof *direction), k;
+    if (direction != NULL)
+        for (k = 0; k < m->n_events; ++k)
+            direction[k] = m->event_direction[k];
+    return direction;
+}
+
 void dy_events_mark(dy_events *ev, const int *roots, double t)
 {
     int k;

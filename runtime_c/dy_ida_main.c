@@ -101,11 +101,9 @@ static int solver_vectors(solver *s, const dy_model *m, const double *x0)
 /* Root finding on the event indicators, each in its own direction. */
 static int attach_roots(solver *s, const dy_model *m)
 {
-    int *direction = malloc((size_t)m->n_events * sizeof *direction), k, flag;
+    int *direction = dy_events_directions(m), flag;
     if (direction == NULL)
         return -1;
-    for (k = 0; k < m->n_events; ++k)
-        direction[k] = m->event_direction[k];
     flag = IDARootInit(s->ida, m->n_events, root_callback) != IDA_SUCCESS ||
            IDASetRootDirection(s->ida, direction) != IDA_SUCCESS ||
            IDASetNoInactiveRootWarn(s->ida) != IDA_SUCCESS;

@@ -35,14 +35,12 @@ static int event_roots(sunrealtype t, N_Vector x, sunrealtype *g, void *user)
 int dy_ode_attach_roots(dy_stepper *s, const dy_model *m)
 {
     const dy_stepper_ops *ops = s->ops;
-    int *direction, k, flag;
+    int *direction, flag;
     if (m->n_events == 0)
         return 0;
-    direction = malloc((size_t)m->n_events * sizeof *direction);
+    direction = dy_events_directions(m);
     if (direction == NULL)
         return -1;
-    for (k = 0; k < m->n_events; ++k)
-        direction[k] = m->event_direction[k];
     flag = ops->root_init(s->mem, m->n_events, event_roots) != 0 ||
            ops->set_root_direction(s->mem, direction) != 0 ||
            ops->no_inactive_root_warn(s->mem) != 0;
