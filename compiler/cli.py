@@ -149,7 +149,10 @@ def _sweep_parser(sub) -> argparse.ArgumentParser:
     for flag in ("--stop-time", "--rtol", "--atol", "--output-interval"):
         sweep.add_argument(flag, type=decimal_number)
     sweep.add_argument("--solver", choices=METHODS,
-                       help="the integrator (default: the experiment's solver)")
+                       help="the integrator of every run (default: the experiment's solver)")
+    sweep.add_argument("--linear-solver", choices=LINEAR_SOLVERS,
+                       help="the Newton iteration's linear solver of every run (default: the "
+                       "experiment's, else auto: by size and sparsity)")
     sweep.add_argument("--output", type=Path, metavar="FILE.csv|FILE.parquet",
                        help="the table (default: <model>-sweep.csv)")
     where = sweep.add_mutually_exclusive_group()
@@ -171,7 +174,8 @@ def _sweep(args) -> int:
                   distribution=args.distribution, seed=args.seed, stop_time=args.stop_time,
                   rtol=args.rtol, atol=args.atol, output_interval=args.output_interval,
                   workers=args.workers, scheduler=args.scheduler, keep_runs=args.keep_runs,
-                  output=output, progress=True, solver=args.solver)
+                  output=output, progress=True, solver=args.solver,
+                  linear_solver=args.linear_solver)
     failed = failures(table)
     for line in failed:
         _progress(f"failed: {line}")

@@ -103,6 +103,7 @@ class RunSettings:
     output_interval: float | None = None
     keep_runs: str | None = None
     solver: str | None = None
+    linear_solver: str | None = None
 
 
 def run_chunk(settings: RunSettings, first: int, points: list[tuple[float, ...]]
@@ -111,7 +112,7 @@ def run_chunk(settings: RunSettings, first: int, points: list[tuple[float, ...]]
     lib = _load_on_worker(Path(settings.library))
     options = lib.options(settings.stop_time, settings.rtol, settings.atol,
                           settings.output_interval, outputs_only=settings.keep_runs is None,
-                          solver=settings.solver)
+                          linear_solver=settings.linear_solver, solver=settings.solver)
     n_outputs = lib.sizes.n_outputs
     records = []
     for index, point in enumerate(points, first):
@@ -161,14 +162,16 @@ def sweep(model, params: Sequence[str] | dict, samples: int | None = None,
           atol: float | None = None, output_interval: float | None = None,
           workers: int | None = None, scheduler: str | None = None,
           keep_runs: str | Path | None = None, output: str | Path | None = None,
-          progress: bool = False, solver: str | None = None):
+          progress: bool = False, solver: str | None = None,
+          linear_solver: str | None = None):
     """Run `model` over a parameter design and return a pandas DataFrame, one row per run:
     the swept parameters under their flattened names, `<output>.final/.min/.max` of every
     top-level output, `status` ("ok" or the failure message) and, with `keep_runs`, `csv`.
     `params`: "NAME=START:STOP:N" or "NAME=V1,V2,..." texts (with `samples`: "NAME=A:B"),
     or a dict NAME -> values. Runs on `workers` local processes (default: one per core),
     or on the Dask scheduler at `scheduler`; `output` (.csv or .parquet) is written whole
-    or not at all; `solver` ("bdf", "adams", "erk", "auto") overrides the experiment's."""
+    or not at all; `solver` ("bdf", "adams", "erk", "auto") and `linear_solver` ("auto",
+    "dense", "band", "klu") override the experiment's, as for `simulate`."""
     from dynco.compiler.api import load_library
     if workers is not None and workers < 1:
         raise DyncoError(f"--workers must be at least 1, got {workers}", SourceLoc("--workers"))
@@ -178,10 +181,10 @@ def sweep(model, params: Sequence[str] | dict, samples: int | None = None,
         _check_table_path(Path(output))
     client = _connect(scheduler) if scheduler else None
     try:
-        lib = load_library(model, _say if progress else None)
+        lib = load_library(model, _say if progress else None, linear_solver)
         names, slots = _resolve(lib, ranges)
         settings = RunSettings(str(lib.path), tuple(slots), stop_time, rtol, atol,
-                               output_interval, _run_folder(keep_runs), solver)
+                               output_interval, _run_folder(keep_runs), solver, linear_solver)
         _check_settings(lib, settings)
         records = _execute(settings, points, workers, client, progress)
     finally:
@@ -225,7 +228,8 @@ def _check_settings(lib, settings: RunSettings) -> None:
     """Refused settings (a bad tolerance, too many rows) fail the sweep before any run."""
     from dynco.compiler.api import EXIT_USAGE, check_status
     options = lib.options(settings.stop_time, settings.rtol, settings.atol,
-                          settings.output_interval, solver=settings.solver)
+                          settings.output_interval, linear_solver=settings.linear_solver,
+                          solver=settings.solver)
     if isinstance(options, str):
         check_status(EXIT_USAGE, options, "sweep")
     if lib.grid_rows(options) < 0:

@@ -143,3 +143,17 @@ def test_a_sweep_runs_on_the_solver_asked_for(tmp_path):
     assert table["e.min"][0] == erk.e.min() != bdf.e.min()
     with pytest.raises(DyncoError, match="--solver must be"):
         sweep(P_LOOP, {"ctrl.P": [2e-3]}, stop_time=STOP, workers=1, solver="radau")
+
+
+def test_the_command_line_sweep_passes_solver_and_linear_solver_to_every_run(tmp_path):
+    """--solver bdf --linear-solver klu: each run is simulate's with both to the bit, and
+    KLU's trajectory is not the dense solver's (the flag reached the run)."""
+    output = tmp_path / "klu.csv"
+    assert main(["sweep", str(P_LOOP), "--param", "P=2e-3,3e-3", "--stop-time", str(STOP),
+                 "--workers", "1", "--solver", "bdf", "--linear-solver", "klu",
+                 "--output", str(output)]) == 0
+    table = pd.read_csv(output)
+    for gain, e_min in zip(table["ctrl.P"], table["e.min"]):
+        runs = {ls: simulate(P_LOOP, params={"P": gain}, stop_time=STOP, solver="bdf",
+                             linear_solver=ls).e.min() for ls in ("klu", "dense")}
+        assert e_min == runs["klu"] != runs["dense"]
