@@ -6,7 +6,8 @@ stiff after its first hundredth of a second, rtol 1e-8), this builds the executa
 and runs it with --bdf, --adams, --erk and --auto, printing per method:
 
 * steps: CVODE's or ARKODE's step count (--stats; auto after a switch: the sum of both);
-* time: the median wall time of the subprocess over --repeats rounds, CSV written (each
+* time: the median CPU time (user + system; --wall: wall time) of the subprocess over
+  --repeats rounds, CSV written (each
   round runs every method once, so that load from other processes falls on all alike);
 * error: the largest error over the states at the stop time, against a reference that
   does not come from dynco: Arenstorf's orbit is closed (back at its start after the
@@ -14,16 +15,18 @@ and runs it with --bdf, --adams, --erk and --auto, printing per method:
   1e-12) on the equations written below by hand.
 
 With --examples it also runs every ODE model under examples/ with --bdf and --auto and
-prints the method auto picks and the largest difference between the two trajectories
+prints the method auto picks, both median times and the largest difference between the two trajectories
 (|a - b| over the rows, relative to the column's largest |b|, the largest over the
 columns): where auto leaves BDF, that is how far the published results move.
 
-Run: .venv/bin/python benchmarks/solvers.py [--repeats N] [--examples]
+Run: .venv/bin/python benchmarks/solvers.py [--repeats N] [--examples | --only-examples]
+[--wall]
 """
 from __future__ import annotations
 
 import argparse
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -41,6 +44,7 @@ from dynco.dsl.source import DyncoError
 ROOT = Path(__file__).resolve().parent.parent
 TESTSET = ROOT / "examples" / "testset"
 METHODS = ("--bdf", "--adams", "--erk", "--auto")
+WALL = False
 ARENSTORF_START = np.array([0.994, 0.0, 0.0, -2.00158510637908252240537862224])
 MU = 0.012277471
 
@@ -84,11 +88,20 @@ PROBLEMS = {
 }
 
 
+def cpu_seconds() -> float:
+    """The CPU time of this process's finished children: on a loaded machine it moves far
+    less than the wall time."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run(exe: Path, csv: Path, *args: str) -> tuple[float, str]:
-    start = time.perf_counter()
+    """The run's CPU seconds (wall seconds with --wall) and its stderr."""
+    clock = time.perf_counter if WALL else cpu_seconds
+    start = clock()
     done = subprocess.run([str(exe), "--output", str(csv), *args], capture_output=True,
                           text=True)
-    elapsed = time.perf_counter() - start
+    elapsed = clock() - start
     if done.returncode != 0:
         sys.exit(f"{exe.name} {' '.join(args)} failed: {done.stderr}")
     return elapsed, done.stderr
@@ -138,10 +151,11 @@ def deviation(a, b) -> float:
     return worst
 
 
-def examples_table(work: Path) -> None:
+def examples_table(repeats: int, work: Path) -> None:
     import yaml
-    print("\n| example | rtol | auto picks | largest difference from BDF (of the column's size) |")
-    print("|---|---|---|---|")
+    print("\n| example | rtol | auto picks | bdf | auto | auto / bdf "
+          "| largest difference from BDF (of the column's size) |")
+    print("|---|---|---|---|---|---|---|")
     for path in sorted((ROOT / "examples").rglob("*.yaml")):
         text = yaml.safe_load(path.read_text())
         if not isinstance(text, dict) or "model" not in text or "testset" in path.parts:
@@ -154,22 +168,34 @@ def examples_table(work: Path) -> None:
                                    text=True).stdout:
             continue
         rtol = float(text.get("experiment", {}).get("rtol", 1e-6))
-        run(exe, work / "bdf.csv", "--bdf")
+        times: dict[str, list[float]] = {"bdf": [], "auto": []}
+        for _ in range(repeats):
+            for method in times:
+                times[method].append(run(exe, work / f"{method}.csv", f"--{method}")[0])
         _, stderr = run(exe, work / "auto.csv", "--auto", "--stats")
         off = deviation(read_csv(work / "auto.csv"), read_csv(work / "bdf.csv"))
-        print(f"| {path.relative_to(ROOT)} | {rtol:g} | {picked(stderr)} | {off:.2g} |")
+        bdf, auto = (statistics.median(times[m]) for m in ("bdf", "auto"))
+        print(f"| {path.relative_to(ROOT)} | {rtol:g} | {picked(stderr)} | "
+              f"{1e3 * bdf:.1f} ms | {1e3 * auto:.1f} ms | {auto / bdf:.2f} | {off:.2g} |")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--only-examples", action="store_true",
+                        help="skip the Test Set table")
     parser.add_argument("--examples", action="store_true",
                         help="also compare auto with BDF on every example")
+    parser.add_argument("--wall", action="store_true",
+                        help="time wall seconds instead of the runs' CPU seconds")
     args = parser.parse_args()
+    global WALL
+    WALL = args.wall
     with tempfile.TemporaryDirectory() as work:
-        testset_table(args.repeats, Path(work))
-        if args.examples:
-            examples_table(Path(work))
+        if not args.only_examples:
+            testset_table(args.repeats, Path(work))
+        if args.examples or args.only_examples:
+            examples_table(args.repeats, Path(work))
 
 
 if __name__ == "__main__":

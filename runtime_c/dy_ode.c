@@ -25,8 +25,11 @@ typedef struct {
     dy_stepper stepper, *s;
     double *x;
     double *work; /* [4 n_states] for spectral_radius */
-    long last_count;  /* auto: the integrator's step counter at the last look */
-    long since_check; /* steps since the last stiffness check */
+    double *jacobian; /* its nonzeros, where the model has an analytic one */
+    long last_count;  /* auto: the integrator's rhs counter at the last look */
+    long since_check; /* rhs calls since the last stiffness check */
+    long check_ratio; /* the next check after this many checks' work */
+    double stability_limit; /* of auto's non-stiff method: |h lambda| */
     long earlier_steps; /* before the last restart, which zeroes the counters */
     long restarts;
 } ode_run;
@@ -74,13 +77,29 @@ static void report_failure(const ode_run *r, int flag, double t)
  * limit (|h lambda| about 1 to 5) over the whole run would need more steps
  * than this: spectral radius times stop time */
 #define AUTO_STIFF_AT_START 1e5
-/* auto picks ERK below this rtol among the non-stiff: a high-order one-step
- * method takes fewer steps than Adams there and reaches more digits; above it
- * Adams needs fewer rhs calls */
-#define AUTO_ERK_RTOL 1e-7
-/* auto checks the non-stiff method's stiffness every this many steps (within
- * one call, between two rows, samples or events, or over several) */
-#define AUTO_CHECK_STEPS 200
+/* auto picks ERK at this rtol and below among the non-stiff, by the order of its
+ * table (benchmarks/README.md): an order-8 method takes fewer steps than
+ * Adams there and reaches more digits; an order-5 one takes about as many
+ * steps as Adams at four to five times the rhs calls, and pays for that only
+ * in the digit it gains at the tightest tolerances. Above it Adams. */
+#define AUTO_ERK_RTOL_ORDER_8 1e-8
+#define AUTO_ERK_RTOL 1e-11
+/* Adams' stability limit on the negative real axis as the fixed-point
+ * iteration meets it (|h lambda| about 1, measured on ROBER) */
+#define ADAMS_STABILITY_LIMIT 1.0
+/* The order taken for Adams' accurate step at the start (it varies its
+ * order up to 12; on these problems it runs at 4 to 6 most of the time) */
+#define ADAMS_ORDER 5
+/* auto checks the non-stiff method's stiffness when it has spent this many
+ * times a check's rhs calls since the last check, and doubles that work
+ * after each check that keeps the method, up to AUTO_CHECK_MAX_RATIO: a
+ * check costs at most a fifth of the work before it, and later a fortieth,
+ * and a method stiff from the start is caught after a few dozen steps. */
+#define AUTO_CHECK_RATIO 5
+#define AUTO_CHECK_MAX_RATIO 40
+/* the integrator returns every this many steps so that auto can look at
+ * the work it did (within one call, between two rows, samples or events) */
+#define AUTO_POLL_STEPS 25
 /* ... and moves to BDF when |h| times the spectral radius is above this, by
  * method (dy_method). Measured (benchmarks/README.md): accurate steps on the
  * non-stiff Test Set problems at rtol 1e-7..1e-12 stay at 0.02-0.09 for both
@@ -122,19 +141,29 @@ static double state_scale(const ode_run *r, int i, double xi)
     return fabs(xi) + atol / r->o->rtol;
 }
 
-/* The largest |lambda| of df/dx at (t, x), by power iteration on difference
- * quotients in the states scaled by state_scale (a similarity transform: the
- * eigenvalues are those of df/dx); NAN where f cannot be evaluated. */
-static double spectral_radius(ode_run *r, double t, const double *x)
+/* The start vector of the power iterations: no special direction. */
+static double start_vector(double *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        v[i] = 1.0 + 0.5 * cos(2.399963 * i);
+    return norm2(v, n);
+}
+
+/* The radius from the growth of the iterates' sizes, over the second half
+ * of the iterations; 0 where the map sends v to 0. */
+static double mean_growth(double log_growth)
+{
+    return exp(log_growth / (POWER_ITERATIONS - POWER_ITERATIONS / 2));
+}
+
+/* As spectral_radius, by difference quotients in the states scaled by
+ * state_scale (a similarity transform: the eigenvalues are those of df/dx). */
+static double difference_radius(ode_run *r, double t, const double *x)
 {
     int i, k, n = r->m->n_states;
     double *f0 = r->work, *v = f0 + n, *xv = v + n, *w = xv + n;
-    double root_eps = sqrt(DBL_EPSILON), log_growth = 0.0, size;
-    if (rhs_at(r, t, x, f0) != 0)
-        return NAN;
-    for (i = 0; i < n; ++i)
-        v[i] = 1.0 + 0.5 * cos(2.399963 * i); /* no special direction */
-    size = norm2(v, n);
+    double root_eps = sqrt(DBL_EPSILON), log_growth = 0.0, size = start_vector(v, n);
     for (k = 0; k < POWER_ITERATIONS; ++k) {
         for (i = 0; i < n; ++i)
             xv[i] = x[i] + root_eps * state_scale(r, i, x[i]) * v[i] / size;
@@ -148,39 +177,127 @@ static double spectral_radius(ode_run *r, double t, const double *x)
         if (k >= POWER_ITERATIONS / 2)
             log_growth += log(size);
     }
-    return exp(log_growth / (POWER_ITERATIONS - POWER_ITERATIONS / 2));
+    return mean_growth(log_growth);
 }
 
-/* auto's method at the start: BDF where stiff, else ERK at tight tolerances
- * and Adams at loose ones. */
-static int method_at_start(ode_run *r, double *rho)
+/* As spectral_radius, on the model's analytic Jacobian (its structural
+ * nonzeros, by column): one evaluation and sparse products, where the
+ * difference quotients cost a right-hand side each. */
+static double jacobian_radius(ode_run *r, double t, const double *x)
 {
+    const dy_model *m = r->m;
+    int i, j, k, n = m->n_states, nonzeros = m->jac_column_start[n];
+    double *v = r->work + m->n_states, *w = v + n, *J = r->jacobian;
+    double log_growth = 0.0, size = start_vector(v, n);
+    dy_clear_loops(m);
+    dy_call_model(m->jac_d, m->jac, t, x, r->rs.p, r->rs.d, J);
+    if (dy_loop_failed(m))
+        return NAN;
+    for (k = 0; k < nonzeros; ++k)
+        if (!isfinite(J[k]))
+            return NAN;
+    for (k = 0; k < POWER_ITERATIONS; ++k) {
+        memset(w, 0, (size_t)n * sizeof *w);
+        for (j = 0; j < n; ++j)
+            for (i = m->jac_column_start[j]; i < m->jac_column_start[j + 1]; ++i)
+                w[m->jac_row[i]] += J[i] * v[j] / size;
+        memcpy(v, w, (size_t)n * sizeof *v);
+        size = norm2(v, n);
+        if (!(size > 0.0))
+            return 0.0;
+        if (k >= POWER_ITERATIONS / 2)
+            log_growth += log(size);
+    }
+    return mean_growth(log_growth);
+}
+
+/* The largest |lambda| of df/dx at (t, x) by power iteration, on the
+ * analytic Jacobian where the model has one, else on difference quotients;
+ * NAN where f or J cannot be evaluated. Leaves f(t, x) in r->work. */
+static double spectral_radius(ode_run *r, double t, const double *x)
+{
+    if (rhs_at(r, t, x, r->work) != 0)
+        return NAN;
+    return r->jacobian ? jacobian_radius(r, t, x) : difference_radius(r, t, x);
+}
+
+/* The rate at which the states change at the start, relative to their scale
+ * (the largest |f_i| / state_scale_i, f = r->work as spectral_radius left it);
+ * at least once over the run. */
+static double start_rate(const ode_run *r)
+{
+    double rate = 1.0 / r->o->stop_time;
+    int i;
+    for (i = 0; i < r->m->n_states; ++i) {
+        double ri = fabs(r->work[i]) / state_scale(r, i, r->x[i]);
+        if (ri > rate)
+            rate = ri;
+    }
+    return rate;
+}
+
+/* The step an explicit method of this order takes for accuracy alone on a
+ * solution changing at rate: local error (h rate)^(order + 1) at rtol. */
+static double accurate_step(const ode_run *r, int order, double rate)
+{
+    return pow(r->o->rtol, 1.0 / (order + 1)) / rate;
+}
+
+/* auto's non-stiff method for the tolerance (ERK at tight ones, Adams at
+ * loose ones), with its order and stability limit. */
+static int non_stiff_method(const ode_run *r, int *order, double *limit)
+{
+    double erk_limit;
+    int erk_order = dy_arkode_order(r->o, &erk_limit);
+    if (r->o->rtol <= (erk_order >= 8 ? AUTO_ERK_RTOL_ORDER_8 : AUTO_ERK_RTOL)) {
+        *order = erk_order;
+        *limit = erk_limit;
+        return DY_METHOD_ERK;
+    }
+    *order = ADAMS_ORDER;
+    *limit = ADAMS_STABILITY_LIMIT;
+    return DY_METHOD_ADAMS;
+}
+
+/* auto's method at the start: BDF where the non-stiff method's accurate step
+ * h (from the tolerance and the rate at which the states change) times the
+ * spectral radius is beyond its stability limit, so that its steps would be
+ * held by stability at more of them than accuracy needs, or where the run
+ * is long against the fastest mode; else the non-stiff method. */
+static int method_at_start(ode_run *r, double *rho, double *h)
+{
+    int order, method = non_stiff_method(r, &order, &r->stability_limit);
     *rho = spectral_radius(r, 0.0, r->x);
+    *h = NAN;
     if (!(*rho * r->o->stop_time <= AUTO_STIFF_AT_START)) /* NAN: BDF */
         return DY_METHOD_BDF;
-    return r->o->rtol < AUTO_ERK_RTOL ? DY_METHOD_ERK : DY_METHOD_ADAMS;
+    *h = accurate_step(r, order, start_rate(r));
+    return *rho * *h > r->stability_limit ? DY_METHOD_BDF : method;
 }
 
 static const char *const method_names[] = {"CVODE BDF", "CVODE Adams", "ARKODE ERK"};
 
 static int create_stepper(ode_run *r, int method, double t)
 {
-    double rho = 0.0;
+    double rho = 0.0, h = 0.0;
     int status;
     if (method == DY_METHOD_AUTO) {
-        method = method_at_start(r, &rho);
+        method = method_at_start(r, &rho, &h);
         if (r->o->stats)
-            fprintf(dy_messages(), "dynco: auto: %s (spectral radius %g at t = 0, stop time %g)\n",
-                    method_names[method], rho, r->o->stop_time);
+            fprintf(dy_messages(), "dynco: auto: %s (spectral radius %g at t = 0, stop time "
+                                   "%g, accurate step %g: |h lambda| %g of %g)\n",
+                    method_names[method], rho, r->o->stop_time, h, rho * h,
+                    r->stability_limit);
     }
     status = method == DY_METHOD_ERK
                  ? dy_arkode_create(&r->stepper, r->m, r->o, &r->rs, t, r->x)
                  : dy_cvode_create(&r->stepper, r->m, r->o, method, &r->rs, t, r->x);
     if (status == 0 && r->o->method == DY_METHOD_AUTO && method != DY_METHOD_BDF)
-        r->stepper.check_steps = AUTO_CHECK_STEPS;
+        r->stepper.check_steps = AUTO_POLL_STEPS;
     r->s = &r->stepper;
     r->x = NV_DATA_S(r->stepper.c.x);
     r->last_count = r->since_check = 0;
+    r->check_ratio = AUTO_CHECK_RATIO;
     return status;
 }
 
@@ -225,17 +342,23 @@ static int switch_to_bdf(ode_run *r, double t, int flag, double rho, double h)
     return 0;
 }
 
-/* Whether the non-stiff method took AUTO_CHECK_STEPS steps since the last
- * stiffness check; marks a check. */
+/* Whether the non-stiff method spent check_ratio times a stiffness check's
+ * cost since the last check (its steps where it does not count its rhs
+ * calls); marks a check and doubles the ratio for the next. */
 static int due_for_check(ode_run *r)
 {
-    long count = 0;
-    r->s->ops->steps(r->s->mem, &count);
+    const dy_stepper_ops *ops = r->s->ops;
+    /* in rhs calls: the Jacobian counted as the difference quotients it saves */
+    long count = 0, check_cost = 1 + (r->jacobian && r->m->n_states < POWER_ITERATIONS
+                                          ? r->m->n_states : POWER_ITERATIONS);
+    (ops->rhs_evals ? ops->rhs_evals : ops->steps)(r->s->mem, &count);
     r->since_check += count - r->last_count;
     r->last_count = count;
-    if (r->since_check < AUTO_CHECK_STEPS)
+    if (r->since_check < r->check_ratio * check_cost)
         return 0;
     r->since_check = 0;
+    if (r->check_ratio < AUTO_CHECK_MAX_RATIO)
+        r->check_ratio *= 2;
     return 1;
 }
 
@@ -262,15 +385,14 @@ static int advance(ode_run *r, double *tcur, double t, double stop)
         double rho = NAN, h = NAN;
         flag = dy_ode_step_to(r->s, t, stop, &tret);
         if (r->s->check_steps == 0 || flag == DY_STEP_ROOT ||
-            (flag >= 0 && !due_for_check(r)) ||
             (flag < 0 && !r->s->ops->stiff_failure(r->s, flag)))
             break;
-        /* auto's non-stiff method: AUTO_CHECK_STEPS steps since the last check
-         * (in this call or over several), or failed in a way stiffness explains */
+        /* auto's non-stiff method: on its way (a check when it did enough work
+         * since the last), or failed in a way stiffness explains */
         *tcur = tret;
         if (flag == DY_STEP_CHECK && (taken += r->s->check_steps) >= DY_MAX_STEPS_PER_OUTPUT)
             return DY_STEP_TOO_MUCH_WORK;
-        if (flag >= 0 && !stability_limited(r, tret, &rho, &h)) {
+        if (flag >= 0 && (!due_for_check(r) || !stability_limited(r, tret, &rho, &h))) {
             if (flag == DY_STEP_CHECK)
                 continue;
             break;
@@ -355,7 +477,11 @@ static int ode_run_open(ode_run *r, const dy_model *m, const dy_options *o, doub
     if (m->n_states == 0)
         return 0;
     r->work = malloc(4 * (size_t)m->n_states * sizeof *r->work);
-    if (r->work == NULL) {
+    if (o->method == DY_METHOD_AUTO && (m->jac || m->jac_d))
+        r->jacobian = malloc(((size_t)m->jac_column_start[m->n_states] + 1) *
+                             sizeof *r->jacobian);
+    if (r->work == NULL || (o->method == DY_METHOD_AUTO && (m->jac || m->jac_d) &&
+                            r->jacobian == NULL)) {
         fputs("dynco: out of memory\n", dy_messages());
         return DY_EXIT_IO;
     }
@@ -380,6 +506,7 @@ static void ode_run_close(ode_run *r)
     if (r->stepper.ops != NULL)
         r->stepper.ops->free(&r->stepper);
     free(r->work);
+    free(r->jacobian);
 }
 
 /* Writes rows 0..n. Returns an exit status.

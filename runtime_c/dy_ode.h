@@ -52,6 +52,7 @@ typedef struct {
     int (*stiff_failure)(const dy_stepper *s, int flag);
     void (*print_stats)(const dy_stepper *s);
     void (*free)(dy_stepper *s);
+    dy_counter rhs_evals; /* NULL: auto counts steps instead */
 } dy_stepper_ops;
 
 struct dy_stepper {
@@ -70,6 +71,9 @@ int dy_cvode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                     int method, dy_callbacks *rs, double t0, const double *x0);
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                      dy_callbacks *rs, double t0, const double *x0);
+/* The order of the table dy_arkode_create sets for o, and the stability limit
+ * of its steps: the largest |h lambda| on the negative real axis it takes. */
+int dy_arkode_order(const dy_options *o, double *stability_limit);
 
 /* The right-hand side every integrator takes (CVRhsFn and ARKRhsFn are the
  * same type); user is a dy_callbacks. */

@@ -141,12 +141,38 @@ def test_auto_picks_bdf_on_a_stiff_model_and_matches_radau(write_model, tmp_path
     np.testing.assert_allclose(res.x, ref.y[0], atol=2e-3)
 
 
+MILDLY_STIFF = """
+model: MildlyStiff
+states:
+  x: {start: 1}
+  y: {start: 1}
+equations:
+  - der(x) = -1000*(x - y)
+  - der(y) = -y
+experiment: {stop_time: 10, rtol: 1e-6, atol: 1e-10, output_interval: 0.1, solver: auto}
+"""
+
+
+def test_auto_picks_bdf_at_the_start_where_stability_would_hold_the_steps(write_model,
+                                                                          tmp_path):
+    """A fast mode (1000/s) that is not excited, over a run of 10^4 of its time constants:
+    the non-stiff method's accurate step (y changes at rate 1) is 100 times its stability
+    limit, so auto starts on BDF instead of finding that out after its first steps. The
+    result is the closed form."""
+    res, stderr = run(build_model(write_model(MILDLY_STIFF)), tmp_path)
+    assert "dynco: auto: CVODE BDF" in stderr and "stability-limited" not in stderr, stderr
+    t = np.asarray(res.time)
+    x = 1000 / 999 * np.exp(-t) - np.exp(-1000 * t) / 999
+    np.testing.assert_allclose(res.y, np.exp(-t), rtol=1e-4, atol=1e-9)
+    np.testing.assert_allclose(res.x, x, rtol=1e-4, atol=1e-9)
+
+
 def rober(t, y):
     return [-0.04 * y[0] + 1e4 * y[1] * y[2],
             0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2, 3e7 * y[1] ** 2]
 
 
-@pytest.mark.parametrize("rtol, first", [("1e-8", "ARKODE ERK"), ("1e-6", "CVODE Adams")])
+@pytest.mark.parametrize("rtol, first", [("1e-11", "ARKODE ERK"), ("1e-6", "CVODE Adams")])
 def test_auto_switches_to_bdf_when_the_model_turns_stiff(tmp_path, rtol, first):
     """ROBER is not stiff at t = 0 (y2 = y3 = 0): auto starts non-stiff, and moves to BDF
     once the reactions' fast rate (about 2000/s) holds its steps; BDF's Newton steps after
