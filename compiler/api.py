@@ -4,7 +4,6 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import tempfile
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -211,6 +210,7 @@ def simulate(model, stop_time: float | None = None, params: dict | None = None,
                                       progress, outputs_only, max_rows, linear_solver, solver)
         result.model = model
         return result
+    import tempfile  # a run to a file only
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(output) if output else Path(tmp) / "result.csv"
         try:

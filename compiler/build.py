@@ -9,14 +9,12 @@ from __future__ import annotations
 import hashlib
 import os
 import re
-import shutil
 import subprocess
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from dynco.compiler.scratch import release, remove_unmarked_leftovers, scratch_dir
+from dynco.compiler.scratch import release, remove_unmarked_leftovers, rmtree, scratch_dir
 from dynco.dsl.source import DyncoError, SourceLoc
 
 C_FLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic")
@@ -166,6 +164,7 @@ def check_klu_linked(built: Path, where: SourceLoc) -> None:
 
 
 def compiler() -> str:
+    import shutil
     return os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc") or "cc"
 
 
@@ -227,6 +226,7 @@ def parallel_objects(sources: list[str], files: dict[str, str], flags: list[str]
                                lambda work: [[compiler(), *flags, f"-I{work}", "-c", source,
                                               "-o", f"{stem}.o"]], counted=False)
 
+    from concurrent.futures import ThreadPoolExecutor  # a large model's build only
     began = time.perf_counter()
     try:
         with ThreadPoolExecutor(max_workers=min(len(sources), os.cpu_count() or 1)) as pool:
@@ -256,6 +256,7 @@ def _runtime_files(names: tuple[str, ...]) -> dict[str, str]:
 
 
 def archiver() -> str:
+    import shutil
     return os.environ.get("AR") or shutil.which("ar") or "ar"
 
 
@@ -330,9 +331,9 @@ def _cached_compile(name: str, files: dict[str, str], flags, commands, counted: 
         try:
             os.replace(work, target)
         except OSError:  # another process finished the same build first
-            shutil.rmtree(work, ignore_errors=True)
+            rmtree(work, ignore_errors=True)
     except BaseException:
-        shutil.rmtree(work, ignore_errors=True)
+        rmtree(work, ignore_errors=True)
         raise
     return executable
 

@@ -10,12 +10,11 @@ import functools
 import hashlib
 import json
 import os
-import shutil
 from collections.abc import Callable
 from pathlib import Path
 
 from dynco.compiler.build import PACKAGE_ROOT, cache_root, file_digest, runtime_dir
-from dynco.compiler.scratch import release, scratch_dir
+from dynco.compiler.scratch import release, rmtree, scratch_dir
 from dynco.dsl.resolve import Resolution
 
 SIMULATION = "simulation"
@@ -135,8 +134,8 @@ def complete_folder(name: str, fill: Callable[[Path], object]) -> Path:
         release(work)
         os.replace(work, folder)
     except OSError:  # another process filled it first
-        shutil.rmtree(work, ignore_errors=True)
+        rmtree(work, ignore_errors=True)
     except BaseException:
-        shutil.rmtree(work, ignore_errors=True)
+        rmtree(work, ignore_errors=True)
         raise
     return folder

@@ -7,12 +7,17 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
-import tempfile
 import time
 from pathlib import Path
 
 OWNER = ".dynco-owner"
+
+
+def rmtree(folder: Path, ignore_errors: bool = False) -> None:
+    """shutil.rmtree, imported when a folder is removed: a cache hit removes none, and
+    shutil pulls in the compression modules (bz2, lzma) for its archives."""
+    import shutil
+    shutil.rmtree(folder, ignore_errors=ignore_errors)
 
 
 def scratch_dir(parent: Path, prefix: str) -> Path:
@@ -21,7 +26,8 @@ def scratch_dir(parent: Path, prefix: str) -> Path:
     parent.mkdir(parents=True, exist_ok=True)
     for folder in parent.glob(f"{prefix}*"):
         if folder.is_dir() and _orphaned(folder):
-            shutil.rmtree(folder, ignore_errors=True)
+            rmtree(folder, ignore_errors=True)
+    import tempfile  # a build only
     folder = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
     (folder / OWNER).write_text(str(os.getpid()))
     return folder
@@ -39,7 +45,7 @@ def remove_unmarked_leftovers(parent: Path, name: re.Pattern, suffixes: frozense
                     and not (folder / OWNER).exists() \
                     and now - folder.stat().st_mtime > older_than \
                     and _only_files(folder, suffixes):
-                shutil.rmtree(folder, ignore_errors=True)
+                rmtree(folder, ignore_errors=True)
         except OSError:
             continue
 
