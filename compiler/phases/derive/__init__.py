@@ -15,7 +15,6 @@ from dynco.compiler.phases.derive.sparsity import jacobian_code, jacobian_nonzer
 from dynco.compiler.phases.derive.switching import Switching, frozen_switches, switch_events
 from dynco.compiler.phases.derive.unused import without_unused_assignments
 from dynco.dsl.expr import symbol
-from dynco.dsl.source import DyncoError
 
 
 def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
@@ -139,11 +138,6 @@ def _discrete_blocks(ode: OdeSystem, program, values, switches: Switching | None
     if ode.discrete is None and not ode.discrete_variables and not ode.events \
             and switches is None:
         return {}
-    if program is not None and ode.discrete is not None:
-        raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems or "
-                         "nonlinear loops numerically, which the targets cannot combine yet",
-                         ode.discrete.loc, "keep discrete blocks out of multibody models and "
-                         "models with nonlinear algebraic loops")
     sampled = ode.discrete.states if ode.discrete is not None else []
     starts = [s.start for s in sampled] + [v.start for v in ode.discrete_variables]
     events = list(ode.events)
