@@ -93,7 +93,8 @@ def _check_events(checker: "_Checker", flat: FlatModel) -> None:
 
 MULTIBODY_UNITS = {"mass": "kg", "length": "m", "inertia": "kg*m^2", "angle": "rad",
                    "force": "N", "torque": "N*m", "stiffness": "N/m", "damping": "N*s/m",
-                   "acceleration": "m/s^2", "velocity": "m/s", "angular_velocity": "rad/s"}
+                   "acceleration": "m/s^2", "velocity": "m/s", "angular_velocity": "rad/s",
+                   "quaternion": "1"}
 """What each quantity of a `multibody:` section is measured in (its dimension counts)."""
 
 
@@ -120,6 +121,8 @@ def _check_multibody(checker: "_Checker", flat: FlatModel) -> None:
         require(frame.translation, "length", f"the translation of frame {frame.name}", frame.loc)
         require([r.angle for r in frame.rotations], "angle",
                 f"a rotation angle of frame {frame.name}", frame.loc)
+        require([e for r in frame.rotations for e in r.quaternion or ()], "quaternion",
+                f"a quaternion component of frame {frame.name}", frame.loc)
     for body in system.bodies.values():
         require([body.mass], "mass", f"the mass of body {body.name}", body.loc)
         require(body.cg, "length", f"the cg of body {body.name}", body.loc)

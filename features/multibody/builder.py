@@ -86,13 +86,22 @@ class Multibody:
               rotate: Sequence[tuple[str | Sequence[Value], Value]] = (),
               translate: Sequence[Value] = (0, 0, 0)) -> str:
         loc = _user_line()
-        rotations = [mb.Rotation(self._axis(axis, loc), self._expr(angle, loc))
-                     if isinstance(axis, str) else
-                     mb.Rotation(0, self._expr(angle, loc), self._vector(axis, loc, "an axis"))
-                     for axis, angle in rotate]
+        rotations = [self._rotation(axis, angle, loc) for axis, angle in rotate]
         self._system.frames[name] = mb.Frame(name, parent, rotations,
                                              self._vector(translate, loc, "translate"), loc)
         return name
+
+    def _rotation(self, axis: str | Sequence[Value], angle: Value | Sequence[Value],
+                  loc: SourceLoc) -> mb.Rotation:
+        """("z", q), ((ax, ay, az), q) or ("quaternion", (e0, e1, e2, e3))."""
+        if axis == "quaternion":
+            if not isinstance(angle, Sequence) or len(angle) != 4:
+                raise DyncoError("a quaternion is four coordinates (e0, e1, e2, e3)", loc)
+            e0, e1, e2, e3 = (self._expr(e, loc) for e in angle)
+            return mb.Rotation(0, sympy.Integer(0), quaternion=(e0, e1, e2, e3))
+        if isinstance(axis, str):
+            return mb.Rotation(self._axis(axis, loc), self._expr(angle, loc))
+        return mb.Rotation(0, self._expr(angle, loc), self._vector(axis, loc, "an axis"))
 
     def body(self, name: str, mass: Value, inertia: Sequence, cg: Sequence[Value] = (0, 0, 0),
              frame: str | None = None) -> str:

@@ -27,7 +27,9 @@ def prefixed_multibody(system: mb.MultibodyIR, prefix: str, rename: Rename) -> m
         frame=None if s.frame is None else frame(s.frame)) for n, s in system.speeds.items()}
     frames = {frame(n): mb.Frame(frame(n), frame(f.parent),
                                  [mb.Rotation(r.axis, rename(r.angle),
-                                              None if r.direction is None else vector(r.direction))
+                                              None if r.direction is None else vector(r.direction),
+                                              None if r.quaternion is None else
+                                              tuple(rename(e) for e in r.quaternion))
                                   for r in f.rotations],
                                  vector(f.translation), f.loc)
               for n, f in system.frames.items()}

@@ -52,11 +52,16 @@ class Speed:
 @dataclass
 class Rotation:
     """One rotation by `angle` about an axis of the frame rotated so far: x, y or z (`axis`
-    0, 1, 2), or, with `direction` set, the fixed axis of those components (any length)."""
+    0, 1, 2), or, with `direction` set, the fixed axis of those components (any length).
+
+    With `quaternion` set (four coordinates e0..e3, the Euler parameters), the frame's whole
+    rotation instead: the rotation of the unit quaternion e / |e|, whose rates follow from
+    the frame's angular-velocity speeds (features/multibody/quaternions.py)."""
 
     axis: int
     angle: sympy.Expr
     direction: Vector | None = None
+    quaternion: tuple[sympy.Expr, sympy.Expr, sympy.Expr, sympy.Expr] | None = None
 
 
 @dataclass

@@ -27,6 +27,9 @@ from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.composite import CompositeTree
 from dynco.features.multibody.constraints import apply_constraints
+from dynco.features.multibody.quaternions import (angular_speeds, check_unit_starts,
+                                                  quaternion_frames, quaternion_rates,
+                                                  quaternion_rotation)
 from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot,
                                               mat_mat, mat_vec, scale, step_axis,
                                               step_rotation, transpose)
@@ -42,6 +45,7 @@ def equations_of_motion(flat: FlatModel) -> FlatModel:
         return flat
     values = numeric_values(flat)
     _check_mass_properties(system, values)
+    check_unit_starts(system, values)
     builder = _Jourdain(flat, system)
     builder.assemble()
     measures = builder.measures()
@@ -86,10 +90,15 @@ class _Jourdain:
         self.speeds = list(system.speeds)
         self.speed_symbols = [symbol(s) for s in self.speeds]
         trivial = {s.rate_of: symbol(n) for n, s in system.speeds.items() if s.rate_of}
-        self.nontrivial = [c for c in system.coordinates if c not in trivial]
+        self.quaternions = quaternion_frames(system)
+        quaternion_rate = {e: rate for name, q in self.quaternions.items()
+                           for e, rate in zip(q, quaternion_rates(q, angular_speeds(system, name)))}
+        self.nontrivial = [c for c in system.coordinates
+                           if c not in trivial and symbol(c) not in quaternion_rate]
         self.placeholders = {c: sympy.Dummy(f"rate_{c}", real=True) for c in self.nontrivial}
         self.rates = {symbol(c): trivial.get(c, self.placeholders.get(c))
                       for c in system.coordinates}
+        self.rates.update(quaternion_rate)
         self.motions: dict[str, _Motion] = {mb.WORLD: _Motion(
             IDENTITY, ZERO_VEC, ZERO_VEC, {}, {}, ZERO_VEC, ZERO_VEC, IDENTITY, ZERO_VEC)}
         self.kinematic_rows: list[tuple[mb.Speed, sympy.Expr]] = []
@@ -141,6 +150,10 @@ class _Jourdain:
         rotation = IDENTITY
         relative_omega = ZERO_VEC
         for step in reversed(frame.rotations):
+            if step.quaternion is not None:  # the frame's whole rotation (checked alone)
+                relative_omega = angular_speeds(self.system, frame.name)
+                rotation = quaternion_rotation(step.quaternion)
+                continue
             # omega_rel in this frame's components: each angle rate about its own axis,
             # carried through the rotations that follow it
             axis_in_frame = step_axis(step.axis, step.direction, rotation)
@@ -151,8 +164,8 @@ class _Jourdain:
         offset_rate = self.rate_vec(offset)
         speeds_here = [s for s in self.system.speeds.values() if s.frame == frame.name]
         if speeds_here:
-            return self.speed_frame_motion(frame, rotation, relative_omega, offset_rate,
-                                           speeds_here)
+            return self.speed_frame_motion(frame, parent, rotation, relative_omega,
+                                           offset_rate, speeds_here)
         self.require_trivial(frame, relative_omega + offset_rate)
         back = transpose(rotation)
         n = frame.name
@@ -196,13 +209,11 @@ class _Jourdain:
                     f"give {coord} a speed `{{rate_of: {coord}}}`, or use it only in the "
                     "geometry of a frame whose body-fixed velocities are speeds")
 
-    def speed_frame_motion(self, frame: mb.Frame, rotation: Mat, relative_omega: Vec,
-                           offset_rate: Vec, speeds: list[mb.Speed]) -> _Motion:
-        """A frame whose velocity components are speeds: v = z_v, omega = z_w exactly."""
-        if frame.parent != mb.WORLD:
-            raise DyncoError(f"frame {frame.name} defines speeds but its parent is "
-                             f"{frame.parent}", frame.loc,
-                             "body-fixed speeds are defined for frames relative to `world`")
+    def speed_frame_motion(self, frame: mb.Frame, parent: _Motion, rotation: Mat,
+                           relative_omega: Vec, offset_rate: Vec, speeds: list[mb.Speed]
+                           ) -> _Motion:
+        """A frame whose velocity components relative to its parent, resolved in the frame,
+        are speeds: v = R^T (v_P + w_P x r) + z_v, omega = R^T w_P + z_w."""
         natural = {False: mat_vec(transpose(rotation), offset_rate), True: relative_omega}
         chosen = {(s.angular, s.axis): s for s in speeds}
         vectors: dict[bool, list[sympy.Expr]] = {False: [], True: []}
@@ -215,15 +226,36 @@ class _Jourdain:
                     self.require_zero(frame, angular, axis, component)
                     vectors[angular].append(ZERO)
                     continue
-                self.kinematic_rows.append((speed, component))
+                if not (angular and frame.name in self.quaternions):
+                    self.kinematic_rows.append((speed, component))
                 vectors[angular].append(symbol(speed.name))
                 unit = [ZERO, ZERO, ZERO]
                 unit[axis] = sympy.Integer(1)
                 partials[angular][self.speeds.index(speed.name)] = tuple(unit)  # type: ignore
-        omega, velocity = tuple(vectors[True]), tuple(vectors[False])
-        accel_rest = self.define_vec(f"{frame.name}.accR", cross(omega, velocity))  # type: ignore
-        return _Motion(rotation, omega, velocity, partials[True], partials[False],  # type: ignore
-                       ZERO_VEC, accel_rest,
+        own_omega, own_velocity = tuple(vectors[True]), tuple(vectors[False])
+        n, back, offset = frame.name, transpose(rotation), frame.translation
+        parent_omega = self.define_vec(f"{n}.wP", mat_vec(back, parent.omega))
+        omega = self.define_vec(f"{n}.w", add(parent_omega, own_omega))  # type: ignore
+        velocity = self.define_vec(f"{n}.v", add(mat_vec(back, add(
+            parent.velocity, cross(parent.omega, offset))), own_velocity))  # type: ignore
+        omega_partials = {p: self.define_vec(f"{n}.dw{p}", mat_vec(back, w))
+                          for p, w in parent.omega_partials.items()}
+        velocity_partials = {
+            p: self.define_vec(f"{n}.dv{p}", mat_vec(back, add(
+                parent.velocity_partials.get(p, ZERO_VEC),
+                cross(parent.omega_partials.get(p, ZERO_VEC), offset))))
+            for p in parent.velocity_partials.keys() | parent.omega_partials.keys()}
+        omega_partials.update(partials[True])
+        velocity_partials.update(partials[False])
+        alpha_rest = self.define_vec(f"{n}.aR", add(
+            mat_vec(back, parent.alpha_rest), cross(parent_omega, own_omega)))  # type: ignore
+        accel_rest = self.define_vec(f"{n}.accR", add(
+            mat_vec(back, add(parent.accel_rest, cross(parent.alpha_rest, offset),
+                              cross(parent.omega, cross(parent.omega, offset)))),
+            scale(sympy.Integer(2), cross(parent_omega, own_velocity)),  # type: ignore
+            cross(own_omega, own_velocity)))  # type: ignore
+        return _Motion(rotation, omega, velocity, omega_partials, velocity_partials,
+                       alpha_rest, accel_rest,
                        introduced=frozenset(partials[True].keys() | partials[False].keys()))
 
     def require_zero(self, frame: mb.Frame, angular: bool, axis: int,
@@ -390,9 +422,13 @@ class _Jourdain:
         return out
 
     def kinematic_equations(self) -> list[FlatEquation]:
-        return [FlatEquation(der(symbol(s.rate_of)), symbol(name), f"der({s.rate_of}) = {name}",
-                             s.loc)
-                for name, s in self.system.speeds.items() if s.rate_of is not None]
+        trivial = [FlatEquation(der(symbol(s.rate_of)), symbol(name),
+                                f"der({s.rate_of}) = {name}", s.loc)
+                   for name, s in self.system.speeds.items() if s.rate_of is not None]
+        return trivial + [
+            FlatEquation(der(e), self.rates[e], f"der({e}) = 1/2 ({' '.join(map(str, q))}) "
+                         f"(x) w of frame {name}", self.system.frames[name].loc)
+            for name, q in self.quaternions.items() for e in q]
 
     def kinematics_system(self) -> LinearSystem | None:
         """K(y) y' = z for the coordinates whose speeds are body-fixed velocities."""

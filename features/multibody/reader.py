@@ -125,9 +125,22 @@ class _Section:
                                  "write e.g. [z: psi, y: theta, x: phi] or "
                                  "[{axis: [1, 1, 0], angle: q}]")
             axis_name, axis_node, angle = entries[0]
+            if axis_name == "quaternion":
+                rotations.append(self.quaternion(angle, what))
+                continue
             rotations.append(mb.Rotation(self.axis(axis_node, what),
                                          self.r.expression(angle, f"angle in {what}", numeric=True)))
         return rotations
+
+    def quaternion(self, node: Node, what: str) -> mb.Rotation:
+        """`quaternion: [e0, e1, e2, e3]`: the four coordinates of the Euler parameters."""
+        if not isinstance(node, SequenceNode) or len(node.value) != 4:
+            raise DyncoError(f"the quaternion in {what} must be a list of four coordinates "
+                             "[e0, e1, e2, e3]", self.r.loc(node),
+                             "e0 the scalar part; declare the four under `coordinates:`")
+        e0, e1, e2, e3 = (self.r.expression(item, f"quaternion in {what}")
+                          for item in node.value)
+        return mb.Rotation(0, sympy.Integer(0), quaternion=(e0, e1, e2, e3))
 
     def bodies(self, system: mb.MultibodyIR, node: Node) -> None:
         for name, key_node, value in self.r.entries(node, "bodies"):

@@ -12,6 +12,7 @@ from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.constraint_checks import check_constraints
+from dynco.features.multibody.quaternions import check_quaternions
 
 MemberKind = Callable[[ir.ModelIR, str], "str | None"]
 
@@ -35,6 +36,7 @@ class _Checker:
         self.frame_tree()
         self.speeds()
         self.geometry()
+        check_quaternions(self.system)
         self.bodies()
         self.forces()
         self.measures()
