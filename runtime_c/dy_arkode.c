@@ -69,7 +69,7 @@ static const dy_stepper_ops arkode_ops = {
     DY_ARK(SetNoInactiveRootWarn), DY_ARK(GetRootInfo), DY_ARK(GetReturnFlagName),
     DY_ARK(GetNumSteps), DY_ARK(GetLastStep), DY_ARK(GetErrWeights),
     DY_ARK(GetEstLocalErrors), arkode_stiff_failure,
-    arkode_print_stats, arkode_free};
+    arkode_print_stats, arkode_free, NULL, "re-initialising ARKODE failed"};
 
 #if ARK_ROOT_RETURN != DY_STEP_ROOT || ARK_TOO_MUCH_WORK != DY_STEP_TOO_MUCH_WORK || \
     ARK_NORMAL != DY_NORMAL

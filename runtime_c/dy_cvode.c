@@ -61,7 +61,8 @@ static const dy_stepper_ops cvode_ops = {
     "CVODE", CVodeSetMinStep, CVodeSetStopTime, CVodeSetMaxNumSteps, CVode, CVodeReInit,
     CVodeRootInit, CVodeSetRootDirection, CVodeSetNoInactiveRootWarn, CVodeGetRootInfo,
     CVodeGetReturnFlagName, CVodeGetNumSteps, CVodeGetLastStep, CVodeGetErrWeights,
-    CVodeGetEstLocalErrors, cvode_stiff_failure, cvode_print_stats, cvode_free};
+    CVodeGetEstLocalErrors, cvode_stiff_failure, cvode_print_stats, cvode_free, NULL,
+    "re-initialising CVODE failed"};
 
 #if CV_ROOT_RETURN != DY_STEP_ROOT || CV_TOO_MUCH_WORK != DY_STEP_TOO_MUCH_WORK || \
     CV_NORMAL != DY_NORMAL

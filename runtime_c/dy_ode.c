@@ -1,7 +1,8 @@
-/* dy_ode.c - the ODE executable's run (dy_ode.h): rows on the output grid,
- * samples and events between them, on whichever dy_stepper the method names;
- * `auto` picks the method by a stiffness estimate at the start and moves from
- * the explicit method to BDF when its steps turn out to be stability-limited.
+/* dy_ode.c - the simulation executable's run (dy_ode.h): rows on the output
+ * grid, samples and events between them, on whichever dy_stepper the method
+ * names (an ODE's CVODE or ARKODE, a DAE's IDA); `auto` picks the method by a
+ * stiffness estimate at the start and moves from the explicit method to BDF
+ * when its steps turn out to be stability-limited.
  */
 #include <float.h>
 #include <math.h>
@@ -21,6 +22,7 @@ typedef dy_callbacks run_state;
 typedef struct {
     const dy_model *m;
     const dy_options *o;
+    dy_stepper_create create;
     run_state rs;
     dy_stepper stepper, *s;
     double *x;
@@ -33,6 +35,8 @@ typedef struct {
 
 /* ---- failure report -------------------------------------------------- */
 
+/* An ODE's causes: the non-finite derivative or Jacobian entry, the largest
+ * local error, the hint for a stiff model. */
 static void report_fault(const run_state *rs)
 {
     const char *const *names = rs->m->state_names;
@@ -48,20 +52,29 @@ static void report_fault(const run_state *rs)
                 rs->fault_time);
 }
 
-static void report_failure(const ode_run *r, int flag, double t)
+static void report_ode_cause(const ode_run *r, int flag)
 {
     const dy_stepper *s = r->s;
     int worst = dy_worst_local_error(s->mem, &s->c, s->ops->steps, s->ops->weights,
                                      s->ops->local_errors);
-    if (dy_loop_failed(r->m))
-        dy_report_loop_failure(r->m);
-    dy_report_start(&r->rs, "solver failed", t, s->ops->flag_name(flag));
     report_fault(&r->rs);
     if (worst >= 0)
         fprintf(dy_messages(), "; largest local error in state '%s'",
                 r->m->state_names[worst]);
     if (s->ops->stiff_failure(s, flag))
         fputs("; if the model is stiff, try --bdf", dy_messages());
+}
+
+static void report_failure(const ode_run *r, int flag, double t, const char *what)
+{
+    const dy_stepper *s = r->s;
+    if (dy_loop_failed(r->m))
+        dy_report_loop_failure(r->m);
+    dy_report_start(&r->rs, what, t, s->ops->flag_name(flag));
+    if (s->ops->report_cause != NULL)
+        s->ops->report_cause(s, &r->rs);
+    else
+        report_ode_cause(r, flag);
     fputc('\n', dy_messages());
 }
 
@@ -173,9 +186,7 @@ static int create_stepper(ode_run *r, int method, double t)
             fprintf(dy_messages(), "dynco: auto: %s (spectral radius %g at t = 0, stop time %g)\n",
                     method_names[method], rho, r->o->stop_time);
     }
-    status = method == DY_METHOD_ERK
-                 ? dy_arkode_create(&r->stepper, r->m, r->o, &r->rs, t, r->x)
-                 : dy_cvode_create(&r->stepper, r->m, r->o, method, &r->rs, t, r->x);
+    status = r->create(&r->stepper, r->m, r->o, method, &r->rs, t, r->x);
     if (status == 0 && r->o->method == DY_METHOD_AUTO && method != DY_METHOD_BDF)
         r->stepper.check_steps = AUTO_CHECK_STEPS;
     r->s = &r->stepper;
@@ -285,20 +296,32 @@ static int advance(ode_run *r, double *tcur, double t, double stop)
 }
 
 /* The integrator restarts from the current state after a sample or an event
- * changed the model. Returns 0, or DY_EXIT_SIMULATION with a message. */
+ * changed the model (a DAE's with its unknowns made consistent). Returns 0, or
+ * DY_EXIT_SIMULATION with a message. */
 static int restart(ode_run *r, double t, const char *what)
 {
+    char failure[DY_MESSAGE_SIZE];
     long count = 0;
+    int flag;
+    if (r->s == NULL)
+        return 0;
     r->last_count = 0; /* the integrator's counters start again */
-    if (r->s != NULL && r->s->ops->steps(r->s->mem, &count) == 0) {
+    if (r->s->ops->steps(r->s->mem, &count) == 0) {
         r->earlier_steps += count;
         ++r->restarts;
     }
-    if (r->s == NULL || r->s->ops->reset(r->s->mem, t, r->s->c.x) == 0)
+    flag = r->s->ops->reset(r->s->mem, t, r->s->c.x);
+    if (flag >= 0)
         return 0;
-    fprintf(dy_messages(), "dynco: re-initialising %s at the %s t = %.9g failed%s%s\n",
-            r->s->ops->name, what, t, r->rs.message[0] ? ": " : "", r->rs.message);
+    snprintf(failure, sizeof failure, "%s after the %s", r->s->ops->reset_failure, what);
+    report_failure(r, flag, t, failure);
     return DY_EXIT_SIMULATION;
+}
+
+/* Whether the events' reinitialise hook restarted the integrator already. */
+static int restarted_by_events(const ode_run *r)
+{
+    return r->s != NULL && r->s->hooks.reinitialise != NULL;
 }
 
 /* A sample this close to an output time is taken to be at it, so that
@@ -332,7 +355,7 @@ static int advance_through_events(ode_run *r, dy_events *ev, double *tcur,
             return 0; /* reached t, no event on the way */
         mark_fired(ev, r, *flag, *tcur);
         status = dy_events_handle(ev, *tcur, r->x, r->rs.p, d);
-        if (status == 0)
+        if (status == 0 && !restarted_by_events(r))
             status = restart(r, *tcur, "event");
         if (status != 0)
             return status;
@@ -345,11 +368,13 @@ static int advance_through_events(ode_run *r, dy_events *ev, double *tcur,
 /* The integrator of the method asked for (without states none); 0, or an
  * exit status with a message. */
 static int ode_run_open(ode_run *r, const dy_model *m, const dy_options *o, double *p,
-                        dy_run *run)
+                        dy_run *run, dy_stepper_create create)
 {
+    int status;
     memset(r, 0, sizeof *r);
     r->m = m;
     r->o = o;
+    r->create = create;
     r->x = run->x0;
     dy_callbacks_init(&r->rs, m, p, run->d);
     if (m->n_states == 0)
@@ -359,12 +384,13 @@ static int ode_run_open(ode_run *r, const dy_model *m, const dy_options *o, doub
         fputs("dynco: out of memory\n", dy_messages());
         return DY_EXIT_IO;
     }
-    if (create_stepper(r, o->method, 0.0) != 0) {
+    status = create_stepper(r, o->method, 0.0);
+    if (status < 0) {
         fprintf(dy_messages(), "dynco: setting up %s failed%s%s\n", r->stepper.ops->name,
                 r->rs.message[0] ? ": " : "", r->rs.message);
         return DY_EXIT_IO;
     }
-    return 0;
+    return status; /* > 0: reported (a DAE without consistent initial values) */
 }
 
 static void ode_run_close(ode_run *r)
@@ -389,7 +415,7 @@ static void ode_run_close(ode_run *r)
  * the values after the update. A model without discrete states has its next
  * sample at infinity; one without continuous states has no integrator. */
 static int integrate(const dy_model *m, const dy_options *o, double *p,
-                     dy_run *run)
+                     dy_run *run, dy_stepper_create create)
 {
     long n = run->n_intervals;
     double *d = run->d;
@@ -401,15 +427,19 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
     long i, tick = 1;
     int status, flag = DY_STEP_REACHED;
 
-    status = ode_run_open(&r, m, o, p, run);
+    status = ode_run_open(&r, m, o, p, run, create);
     if (status != 0) {
         ode_run_close(&r);
         return status;
     }
-    if (dy_events_create(&ev, m, o, run, r.x, p, d, NULL) != 0) {
-        fputs("dynco: out of memory\n", dy_messages());
+    status = dy_events_create(&ev, m, o, run, r.x, p, d, r.s ? &r.s->hooks : NULL);
+    if (status != 0) { /* out of memory (ev freed), or reported */
+        if (status < 0)
+            fputs("dynco: out of memory\n", dy_messages());
+        else
+            dy_events_free(&ev);
         ode_run_close(&r);
-        return DY_EXIT_IO;
+        return status < 0 ? DY_EXIT_IO : status;
     }
     status = dy_run_row(run, m, o, 0.0, r.x, p); /* the switches settled */
     for (i = 1; i <= n && status == 0 && !ev.stopped; ++i) {
@@ -420,8 +450,9 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
             if (status != 0 || ev.stopped)
                 break;
             m->discrete_update(ts, r.x, p, d, tick);
-            dy_events_settle(&ev, ts, r.x, p, d);
-            status = restart(&r, ts, "sample");
+            status = dy_events_settle(&ev, ts, r.x, p, d);
+            if (status == 0)
+                status = restart(&r, ts, "sample");
             sample = (double)++tick * m->base_period;
         }
         if (status == 0 && !ev.stopped) {
@@ -432,7 +463,7 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
         if (status != 0) {
             dy_csv_flush(&run->csv);
             if (flag < 0)
-                report_failure(&r, flag, tcur);
+                report_failure(&r, flag, tcur, "solver failed");
             break;
         }
         if (!ev.stopped && ev.last_time != tout) /* an event wrote this row */
@@ -445,15 +476,12 @@ static int integrate(const dy_model *m, const dy_options *o, double *p,
     return status;
 }
 
-int dy_driver_simulate(const dy_model *m, const dy_options *o, double *p, FILE *out)
+int dy_ode_simulate(const dy_model *m, const dy_options *o, double *p, FILE *out,
+                    dy_stepper_create create)
 {
     dy_run run;
-    int status;
-    if (o->method != DY_METHOD_ADAMS && o->method != DY_METHOD_ERK && m->n_states > 0 &&
-        dy_linear_refused(m, o->linear_solver))
-        return DY_EXIT_USAGE;
-    status = dy_run_open(&run, m, o, p, out);
+    int status = dy_run_open(&run, m, o, p, out);
     if (status == 0)
-        status = integrate(m, o, p, &run);
+        status = integrate(m, o, p, &run, create);
     return dy_run_close(&run, o, status);
 }

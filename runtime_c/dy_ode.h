@@ -4,8 +4,10 @@
  * choice of method (`auto`, docs/model-format.md) with its switch to BDF.
  *
  * An integrator is a dy_stepper: CVODE BDF and Adams (dy_cvode.c), ARKODE's
- * explicit Runge-Kutta methods (dy_arkode.c); what every stepper shares is
- * dy_stepper.c's, which an FMU's co-simulation steps use too (dy_fmu_cvode.c).
+ * explicit Runge-Kutta methods (dy_arkode.c), and for a DAE IDA (dy_ida.c);
+ * what every stepper shares is dy_stepper.c's, which an FMU's co-simulation
+ * steps use too (dy_fmu_cvode.c). The executable's main picks the steppers
+ * (dy_cvode_main.c, dy_ida_main.c) and hands them to dy_ode_simulate.
  *
  * Builds against SUNDIALS 6.x and 7.x (double precision).
  */
@@ -14,11 +16,12 @@
 
 #include <sundials/sundials_nonlinearsolver.h>
 
+#include "dy_events.h"
 #include "dy_sundials.h"
 
 /* what advance (dy_ode.c) makes of the integrator's return flag */
 #define DY_STEP_REACHED 0
-#define DY_STEP_ROOT 2 /* CV_ROOT_RETURN and ARK_ROOT_RETURN */
+#define DY_STEP_ROOT 2 /* CV_ROOT_RETURN, ARK_ROOT_RETURN and IDA_ROOT_RETURN */
 /* auto: the non-stiff method took check_steps steps in this call and wants
  * its stiffness checked before it goes on */
 #define DY_STEP_CHECK 3
@@ -31,9 +34,9 @@ typedef struct dy_stepper dy_stepper;
 typedef int (*dy_root_fn)(sunrealtype t, N_Vector x, sunrealtype *g, void *user);
 
 /* An integrator's calls; CVODE's and ARKODE's ERKStep have the same
- * signatures and return flags (above). */
+ * signatures and return flags (above), IDA's where it needs x' are wrapped. */
 typedef struct {
-    const char *name; /* "CVODE" or "ARKODE", for messages */
+    const char *name; /* "CVODE", "ARKODE" or "IDA", for messages */
     int (*set_min_step)(void *mem, sunrealtype h);
     int (*set_stop_time)(void *mem, sunrealtype t);
     int (*set_max_steps)(void *mem, long count);
@@ -52,6 +55,11 @@ typedef struct {
     int (*stiff_failure)(const dy_stepper *s, int flag);
     void (*print_stats)(const dy_stepper *s);
     void (*free)(dy_stepper *s);
+    /* a failure report's causes after "dynco: <what> at t = ... (FLAG): ...";
+     * NULL: an ODE's (the derivative or Jacobian entry, the largest local error) */
+    void (*report_cause)(const dy_stepper *s, const dy_callbacks *rs);
+    /* what a failed reset is reported as, before "after the event/sample" */
+    const char *reset_failure;
 } dy_stepper_ops;
 
 struct dy_stepper {
@@ -62,7 +70,18 @@ struct dy_stepper {
     int method; /* dy_method (dy_model.h) */
     /* > 0: advance returns DY_STEP_CHECK after this many steps in one call */
     long check_steps;
+    /* the events' hooks (a DAE's: the unknowns made consistent after actions,
+     * which then also restarts the integrator); an ODE's all NULL */
+    dy_event_hooks hooks;
+    void *data; /* the stepper's own (IDA's x') */
 };
+
+/* Creates a stepper of the method from x0 at t0: 0, -1 (set-up failed), or
+ * an exit status already reported (no consistent initial values); call
+ * s->ops->free either way. rs is every callback's user data. */
+typedef int (*dy_stepper_create)(dy_stepper *s, const dy_model *m, const dy_options *o,
+                                 int method, dy_callbacks *rs, double t0,
+                                 const double *x0);
 
 /* CVODE BDF or Adams, and ARKODE ERK (order o->erk_order), from x0 at t0;
  * 0 or -1 (call s->ops->free either way). rs is every callback's user data. */
@@ -70,6 +89,15 @@ int dy_cvode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                     int method, dy_callbacks *rs, double t0, const double *x0);
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                      dy_callbacks *rs, double t0, const double *x0);
+/* IDA BDF for a DAE (m->residual), its unknowns made consistent at t0. */
+int dy_ida_create(dy_stepper *s, const dy_model *m, const dy_options *o, int method,
+                  dy_callbacks *rs, double t0, const double *x0);
+
+/* The executable's run (dy_driver_simulate's) on the steppers create makes:
+ * rows on the output grid, samples and events between them, `auto`'s choice
+ * of method. Returns an exit status. */
+int dy_ode_simulate(const dy_model *m, const dy_options *o, double *p, FILE *out,
+                    dy_stepper_create create);
 
 /* The right-hand side every integrator takes (CVRhsFn and ARKRhsFn are the
  * same type); user is a dy_callbacks. */
