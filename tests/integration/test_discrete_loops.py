@@ -3,11 +3,16 @@ the loop's solution at the sample instant. Against scipy on the same equations, 
 zero-order hold done by hand."""
 from __future__ import annotations
 
+import subprocess
+
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from dynco.compiler import simulate
+from dynco.compiler.api import read_csv
+from dynco.compiler.targets.embedded.build import build_embedded
+from tests.integration.test_embedded import FORBIDDEN, _compile
 
 T, KP, KI, R = 0.1, 2.0, 1.5, 0.8
 
@@ -65,3 +70,18 @@ def test_sampled_pi_reads_the_torn_loop_at_the_sample(write_model):
     # the loop holds at every row, between samples too
     np.testing.assert_allclose(res.z + res.z**3, res.x, rtol=1e-9, atol=1e-12)
     assert abs(u[-1] - u[-2]) < 0.2 * abs(u[1] - u[0])  # the loop settles toward r
+
+
+def test_embedded_loop_samples_the_torn_loop(write_model, tmp_path):
+    """The fixed-step loop (RK4, 1 ms) runs the same update every 100 steps."""
+    build = build_embedded(write_model(CUBIC_PI + "outputs:\n  zo: {expr: z}\n"),
+                           tmp_path / "out", measure=False, method="rk4", dt=1e-3)
+    assert not [s for s in _compile("cc", [], build.out_dir) if FORBIDDEN.match(s)]
+    csv = tmp_path / "rows.csv"
+    subprocess.run([str(next(build.out_dir.glob("*_host"))), "--output", str(csv)], check=True)
+    rows = read_csv(csv)
+    times, x, z, _, _ = sampled_reference(3.0)
+    at_samples = np.searchsorted(rows.time, times - 1e-9)
+    np.testing.assert_allclose(rows.time[at_samples], times, atol=1e-12)
+    np.testing.assert_allclose(rows.x[at_samples], x, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(rows.zo[at_samples], z, rtol=1e-8, atol=1e-10)

@@ -79,6 +79,9 @@ class EmbeddedCode:
     outputs_evaluate: bool = True
     """Whether the outputs run the program (they read its values, or keep its loops'
     guesses current); outputs of states, inputs and parameters alone do not."""
+    program_calls: dict[str, int] = field(default_factory=dict)
+    """Runs of the program per call of discrete_update and events (their worst round:
+    the indicators twice and the actions), where they read its values."""
 
     def step_costs(self, runtime: dict[str, Counter]) -> tuple[list[FunctionCost], Counter]:
         """The functions one step calls, and the integration method's own arithmetic.
@@ -106,7 +109,8 @@ class EmbeddedCode:
                                       + (evaluate if self.outputs_evaluate else Counter())))
         for name in ("discrete_update", "events"):  # counted in every step: the worst case
             if name in self.operations:
-                functions.append(FunctionCost(name, 1, self.operations[name]))
+                functions.append(FunctionCost(name, 1, self.operations[name] + scaled(
+                    evaluate, self.program_calls.get(name, 0))))
         return functions, step + self.operations["clock"]
 
 
@@ -142,11 +146,6 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
                          "write the model in coordinates that make it an ODE")
     if getattr(model, "discrete", None) is not None:
         _check_sample_steps(model, options)
-    if model.program is not None and model.events is not None:
-        raise DyncoError(f"{model.name} has events and solves linear systems or nonlinear "
-                         "loops numerically, which the embedded target cannot combine yet",
-                         model.events.events[0].loc, "simulate it (CVODE locates its events), "
-                         "or keep events out of multibody models and algebraic loops")
     return _Generator(model, output_names, options).code()
 
 
@@ -222,6 +221,7 @@ class _Generator:
         start = self.block(self.model.start, "x[{slot}]")
         clock = f"({self.stem}_real)s->tick * {upper}_DT"
         discrete_names = self.model.layout.names[DISCRETE]
+        hybrid = bool(discrete_names) or self.model.events is not None  # functions read d
         dependent = [(self.printer.doprint(symbol(self.model.parameters[i].name)),
                       self.printer.doprint(e))
                      for i, e in self.model.dependent if not self.model.parameters[i].is_input]
@@ -243,7 +243,7 @@ class _Generator:
             max_digits=9 if opts.real == "float" else 17,
             default_steps=default_steps(self.model, opts),
             discrete=self._discrete_context(), events=self._events_context(),
-            hybrid=bool(discrete_names) or self.model.events is not None,
+            hybrid=hybrid,
             n_discrete=len(discrete_names),
             discrete_names=[c_identifier(name) for name in discrete_names],
             discrete_start=(self.block(self.model.discrete_start, "d[{slot}]")
@@ -252,8 +252,10 @@ class _Generator:
             runtime_headers=" ".join(RUNTIME_HEADERS),
             references=reference_enumerators(self.model.layout, self._holds),
             context_reads=[("t", f"{self.stem}_real "), ("x", f"{self.stem}_real *"),
-                           ("p", f"{self.stem}_real *"), ("u", f"{self.stem}_inputs *")],
+                           ("p", f"{self.stem}_real *"), ("u", f"{self.stem}_inputs *")]
+            + ([("d", f"{self.stem}_real *")] if hybrid else []),
             loops_parameter=f"{self.stem}_loops *loops, " if program and program["loops"] else "",
+            d_parameter=f"const {self.stem}_real *d, " if hybrid else "",
             newton_steps_counted=NEWTON_STEPS_COUNTED, **self._newton_tolerances(),
             newton_tolerances=f"{upper}_NEWTON_RTOL, {upper}_NEWTON_ATOL",
             newton_steps=f"{upper}_NEWTON_STEPS", records_time=False,
@@ -278,7 +280,8 @@ class _Generator:
         return EmbeddedCode(self.stem, files, operations,
                             input_names=[p.name for p in self.inputs],
                             output_names=list(self.output_names),
-                            outputs_evaluate=outputs["evaluate"])
+                            outputs_evaluate=outputs["evaluate"],
+                            program_calls=_program_calls(context))
 
     def _holds(self, slot) -> bool:
         """What the loop's structs hold: states, parameters, inputs, discrete states and
@@ -384,6 +387,17 @@ _ACCESS: Access = {
     DISCRETE: ("d", lambda s: f"d[{s.index}]"), WORK: ("v", lambda s: f"v[{s.index}]")}
 """Parameters in p, discrete states in d (both in the caller's state struct), inputs in
 the struct u by name."""
+
+
+def _program_calls(context: dict) -> dict[str, int]:
+    """How often discrete_update and the events run the program per step, at most."""
+    calls = {}
+    if context["discrete"] is not None:
+        calls["discrete_update"] = int(context["discrete"]["update_block"]["uses_v"])
+    if context["events"] is not None:
+        events = context["events"]
+        calls["events"] = 2 * int(events["indicators"]["uses_v"]) + int(events["actions_use_v"])
+    return calls
 
 
 def _offsets(sizes: list[int]) -> list[int]:
