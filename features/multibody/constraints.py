@@ -208,10 +208,11 @@ class _Rows:
         while frame != mb.WORLD:
             f = self.b.system.frames[frame]
             exprs = [r.angle for r in f.rotations] + list(f.translation)
-            if any(e.has(TIME) for e in exprs):
+            signals = self.b.signal_rates.variables.keys()
+            if any(e.has(TIME) or e.free_symbols & signals for e in exprs):
                 raise DyncoError(f"rolling constraint {c.name}: frame {frame} moves with time",
                                  c.loc, "a rolling wheel's frames may use coordinates and "
-                                 "parameters only")
+                                 "parameters only, not time or variables")
             frame = f.parent
 
 

@@ -27,6 +27,7 @@ from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.composite import CompositeTree
 from dynco.features.multibody.constraints import apply_constraints
+from dynco.features.multibody.geometry_rates import GeometryRates
 from dynco.features.multibody.quaternions import (angular_speeds, check_unit_starts,
                                                   quaternion_frames, quaternion_rates,
                                                   quaternion_rotation)
@@ -106,6 +107,7 @@ class _Jourdain:
         self.forces: list[sympy.Expr] = [ZERO] * len(self.speeds)
         self.tree: CompositeTree | None = None
         """Where the speeds enter at one frame each: M and Q by composite bodies."""
+        self.signal_rates = GeometryRates(flat, system, PREFIX)
 
     # -- named intermediate quantities ---------------------------------------------
     def define(self, name: str, expr: sympy.Expr) -> sympy.Expr:
@@ -126,7 +128,7 @@ class _Jourdain:
     # -- time derivatives of local expressions ----------------------------------------
     def rate(self, expr: sympy.Expr) -> sympy.Expr:
         """d/dt of an expression of coordinates, speeds and time, without the z' terms."""
-        total = sympy.diff(expr, TIME)
+        total = sympy.diff(expr, TIME) + self.signal_rates.rate_terms(expr, self.rate)
         for coord in expr.free_symbols & self.rates.keys():
             total += sympy.diff(expr, coord) * self.rates[coord]
         return total
@@ -147,6 +149,7 @@ class _Jourdain:
 
     def frame_motion(self, frame: mb.Frame) -> _Motion:
         parent = self.motion(frame.parent)
+        self.signal_rates.check(frame)
         rotation = IDENTITY
         relative_omega = ZERO_VEC
         for step in reversed(frame.rotations):

@@ -112,12 +112,14 @@ class _Checker:
             defined.add(key)
 
     def geometry(self) -> None:
-        """Frame geometry may depend on coordinates, parameters and time only."""
-        allowed = set(self.system.coordinates) | set(self.model.parameters)
+        """Frame geometry may depend on coordinates, parameters, inputs, variables and time
+        (the rates of inputs and variables: features/multibody/geometry_rates.py)."""
+        allowed = set(self.system.coordinates) | set(self.model.parameters) | set(
+            self.model.inputs) | set(self.model.variables)
         for name, frame in self.system.frames.items():
             exprs = [r.angle for r in frame.rotations] + list(frame.translation)
             self.restricted(exprs, allowed, frame.loc, f"the geometry of frame {name}",
-                            "coordinates, parameters and time")
+                            "coordinates, parameters, inputs, variables and time")
             for step in frame.rotations:
                 if step.direction is None:
                     continue
