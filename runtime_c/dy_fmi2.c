@@ -3,8 +3,8 @@
  *
  * Compiled with the standard's fmi2Functions.h, which the build takes from the
  * installed fmpy package (compiler/targets/fmu/build.py). Every variable is a
- * Real; the FMU state functions and input derivatives are not provided (the
- * model description says so).
+ * Real; input and output derivatives are not provided (the model description
+ * says so).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -150,22 +150,37 @@ DY_FMI_NO_VALUES(fmi2SetBoolean, (fmi2Component i, const fmi2ValueReference vr[]
 DY_FMI_NO_VALUES(fmi2SetString, (fmi2Component i, const fmi2ValueReference vr[], size_t nvr,
                                  const fmi2String value[]), (void)vr; (void)value)
 
-/* canGetAndSetFMUstate and canSerializeFMUstate are false in the model description. */
-DY_FMI_NOT_PROVIDED(fmi2GetFMUstate, (fmi2Component i, fmi2FMUstate *s), (void)s)
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
+{
+    return STATUS[dy_fmu_get_state(fmu_of(c), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi2SetFMUstate, (fmi2Component i, fmi2FMUstate s), (void)s)
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
+{
+    return STATUS[dy_fmu_set_state(fmu_of(c), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi2FreeFMUstate, (fmi2Component i, fmi2FMUstate *s), (void)s)
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
+{
+    return STATUS[dy_fmu_free_state(fmu_of(c), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi2SerializedFMUstateSize, (fmi2Component i, fmi2FMUstate s,
-                                                 size_t *size), (void)s; (void)size)
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *size)
+{
+    return STATUS[dy_fmu_state_size(fmu_of(c), s, size)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi2SerializeFMUstate, (fmi2Component i, fmi2FMUstate s, fmi2Byte bytes[],
-                                            size_t size), (void)s; (void)bytes; (void)size)
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte bytes[],
+                                 size_t size)
+{
+    return STATUS[dy_fmu_serialize_state(fmu_of(c), s, (unsigned char *)bytes, size)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi2DeSerializeFMUstate, (fmi2Component i, const fmi2Byte bytes[],
-                                              size_t size, fmi2FMUstate *s),
-                    (void)bytes; (void)size; (void)s)
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size,
+                                   fmi2FMUstate *s)
+{
+    return STATUS[dy_fmu_deserialize_state(fmu_of(c), (const unsigned char *)bytes, size, s)];
+}
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2ValueReference vUnknown_ref[],

@@ -6,7 +6,7 @@
  * package (compiler/targets/fmu/build.py). Every variable is a Float64; value
  * reference 0 is time. FMI 3 lists event indicators as variables, which the
  * storage layout does not give: a model with events is refused before this
- * file is built, its samples are time events. Clocks, FMU states, adjoint
+ * file is built, its samples are time events. Clocks, adjoint
  * and output derivatives, intermediate updates and scheduled execution are
  * not provided (the model description says so).
  */
@@ -223,21 +223,37 @@ DY_FMI_NOT_PROVIDED(fmi3GetVariableDependencies, (fmi3Instance i,
                     (void)elementIndicesOfIndependents; (void)dependencyKinds;
                     (void)nDependencies)
 
-DY_FMI_NOT_PROVIDED(fmi3GetFMUState, (fmi3Instance i, fmi3FMUState *s), (void)s)
+fmi3Status fmi3GetFMUState(fmi3Instance i, fmi3FMUState *s)
+{
+    return STATUS[dy_fmu_get_state(fmu_of(i), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi3SetFMUState, (fmi3Instance i, fmi3FMUState s), (void)s)
+fmi3Status fmi3SetFMUState(fmi3Instance i, fmi3FMUState s)
+{
+    return STATUS[dy_fmu_set_state(fmu_of(i), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi3FreeFMUState, (fmi3Instance i, fmi3FMUState *s), (void)s)
+fmi3Status fmi3FreeFMUState(fmi3Instance i, fmi3FMUState *s)
+{
+    return STATUS[dy_fmu_free_state(fmu_of(i), s)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi3SerializedFMUStateSize, (fmi3Instance i, fmi3FMUState s, size_t *size),
-                    (void)s; (void)size)
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance i, fmi3FMUState s, size_t *size)
+{
+    return STATUS[dy_fmu_state_size(fmu_of(i), s, size)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi3SerializeFMUState, (fmi3Instance i, fmi3FMUState s, fmi3Byte bytes[],
-                                            size_t size), (void)s; (void)bytes; (void)size)
+fmi3Status fmi3SerializeFMUState(fmi3Instance i, fmi3FMUState s, fmi3Byte bytes[],
+                                 size_t size)
+{
+    return STATUS[dy_fmu_serialize_state(fmu_of(i), s, bytes, size)];
+}
 
-DY_FMI_NOT_PROVIDED(fmi3DeserializeFMUState, (fmi3Instance i, const fmi3Byte bytes[],
-                                              size_t size, fmi3FMUState *s),
-                    (void)bytes; (void)size; (void)s)
+fmi3Status fmi3DeserializeFMUState(fmi3Instance i, const fmi3Byte bytes[], size_t size,
+                                   fmi3FMUState *s)
+{
+    return STATUS[dy_fmu_deserialize_state(fmu_of(i), bytes, size, s)];
+}
 
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance i, const fmi3ValueReference unknowns[],
                                         size_t nUnknowns, const fmi3ValueReference knowns[],

@@ -38,13 +38,21 @@ static int allocate(dy_fmu *f)
     const dy_model *m = f->m;
     size_t n = (size_t)m->n_states, ne = (size_t)m->n_events;
     size_t nd = (size_t)m->n_discrete, np = (size_t)(m->n_params + m->n_inputs);
-    /* one block of doubles and one of flags; +1 keeps every part non-empty */
-    double *r = calloc(3 * n + n * n + np + 2 * nd + (size_t)m->n_columns + 5 * ne + 1,
-                       sizeof *r);
-    unsigned char *b = calloc(2 * ne + n + nd + 1, 1);
-    if (r == NULL || b == NULL) {
+    size_t ng = (size_t)m->n_loop_guesses;
+    double *r;
+    unsigned char *b;
+    int *solved;
+    /* one block of doubles, one of flags and one of the loops' ints; +1 keeps every
+     * part non-empty */
+    f->n_reals = 3 * n + n * n + np + 2 * nd + (size_t)m->n_columns + 5 * ne + ng + 1;
+    f->n_flags = 2 * ne + n + nd + 1;
+    r = calloc(f->n_reals, sizeof *r);
+    b = calloc(f->n_flags, 1);
+    solved = calloc((size_t)m->n_loops + 1, sizeof *solved);
+    if (r == NULL || b == NULL || solved == NULL) {
         free(r);
         free(b);
+        free(solved);
         return -1;
     }
     f->x = r;
@@ -59,6 +67,8 @@ static int allocate(dy_fmu *f)
     f->times = f->g + ne;
     f->fired_time = f->times + ne;
     f->g_scale = f->fired_time + ne;
+    f->guess = f->g_scale + ne;
+    f->solved = solved;
     f->holds = b;
     f->fired = f->holds + ne;
     f->state_set = f->fired + ne;
@@ -97,6 +107,7 @@ void dy_fmu_reset(dy_fmu *f)
     const dy_model *m = f->m;
     memcpy(f->p, m->param_defaults, (size_t)(m->n_params + m->n_inputs) * sizeof *f->p);
     memset(f->state_set, 0, (size_t)(m->n_states + m->n_discrete));
+    memset(f->solved, 0, (size_t)m->n_loops * sizeof *f->solved);
     f->t = 0.0;
     f->round = 0;
     f->tick = 1;
@@ -120,6 +131,7 @@ dy_fmu *dy_fmu_create(const dy_model *m, dy_fmu_logger log, void *log_env)
         free(f);
         return NULL;
     }
+    dy_fmu_bind_loops(f);
     dy_fmu_reset(f);
     return f;
 }
@@ -131,6 +143,7 @@ void dy_fmu_free(dy_fmu *f)
     dy_fmu_solver_free(f);
     free(f->x);
     free(f->holds);
+    free(f->solved);
     free(f);
 }
 
@@ -174,14 +187,22 @@ static int sample_due(const dy_fmu *f)
     return base > 0.0 && (double)f->tick * base <= f->t + SAMPLE_COINCIDENCE * base;
 }
 
+void dy_fmu_bind_loops(dy_fmu *f)
+{
+    dy_loops *loops = f->m->loops;
+    if (loops == NULL)
+        return;
+    loops->rtol = NEWTON_FRACTION * f->rtol;
+    loops->atol = NEWTON_FRACTION * f->m->atol;
+    loops->guess = f->guess;
+    loops->solved = f->solved;
+}
+
 dy_fmu_status dy_fmu_initialize(dy_fmu *f)
 {
     const dy_model *m = f->m;
     int k;
-    if (m->loops != NULL) {
-        m->loops->rtol = NEWTON_FRACTION * f->rtol;
-        m->loops->atol = NEWTON_FRACTION * m->atol;
-    }
+    dy_fmu_bind_loops(f); /* at the experiment's tolerance */
     compute_start(f);
     if (m->base_period > 0.0)
         f->tick = (long)floor(f->t / m->base_period) + 1;
@@ -515,6 +536,7 @@ dy_fmu_status dy_fmu_check(dy_fmu *f, unsigned allowed, const char *function)
 {
     if (f == NULL)
         return DY_FMU_ERROR;
+    dy_fmu_bind_loops(f);
     if (allowed & DY_FMU_IN(f->phase))
         return DY_FMU_OK;
     return dy_fmu_error(f, "%s may not be called when %s is %s", function, f->m->name,

@@ -50,7 +50,11 @@ typedef struct {
     double *xdot, *y, *g, *J;   /* computed: [n_states] [n_columns] [n_events], and J
                                  * the Jacobian's nonzeros (at most n*n) */
     double *pre_x, *pre_d, *times, *fired_time, *g_scale; /* events' work arrays */
-    unsigned char *holds, *fired, *state_set;   /* [n_events] [n_events] [n_states] */
+    unsigned char *holds, *fired, *state_set;   /* [n_events] [n_events] [n_states +
+                                                 * n_discrete] */
+    double *guess;              /* [n_loop_guesses] the torn loops' last solutions */
+    int *solved;                /* [n_loops]: the loops' convergence (dy_loops) */
+    size_t n_reals, n_flags;    /* the lengths of the blocks x and holds begin */
     int xdot_valid, y_valid;    /* xdot, y are those of the current t, x, p, d */
     int round;                  /* rounds of actions at this instant */
     long tick;                  /* the next sample is at tick * base_period */
@@ -78,6 +82,11 @@ dy_fmu_status dy_fmu_error(const dy_fmu *f, const char *format, ...);
  * continuous start values (keeping the states set since), and which event
  * conditions hold at the start (they do not fire). */
 dy_fmu_status dy_fmu_initialize(dy_fmu *f);
+
+/* The model's torn loops (dy_model.h's one dy_loops) work on f's own guesses at f's
+ * tolerances until another instance binds its own: every call that may evaluate the
+ * model binds first (dy_fmu_check), so instances may be used interleaved. */
+void dy_fmu_bind_loops(dy_fmu *f);
 
 /* The variable with value reference vr, or NULL (logged). */
 const dy_variable *dy_fmu_variable(const dy_fmu *f, unsigned int vr);
@@ -146,6 +155,20 @@ dy_fmu_status dy_fmu_completed_step(dy_fmu *f, int *enter_event_mode);
 /* A co-simulation step from t (dy_fmu_step); after a stop event every further
  * step does nothing, *terminated set. */
 dy_fmu_status dy_fmu_do_step(dy_fmu *f, double t, double h, int *terminated);
+
+/* ---- the FMU state (dy_fmu_state.c): FMI's get, set, free and serialise ----
+ * A state is one block of bytes, also its serialised form; *state NULL: a new
+ * one is allocated, else the one given is overwritten. Saving and restoring
+ * restart co-simulation's CVODE at the state's t and x, so that a run continued
+ * from a state repeats the steps of the run that saved it. */
+dy_fmu_status dy_fmu_get_state(dy_fmu *f, void **state);
+dy_fmu_status dy_fmu_set_state(dy_fmu *f, const void *state);
+dy_fmu_status dy_fmu_free_state(dy_fmu *f, void **state);
+dy_fmu_status dy_fmu_state_size(dy_fmu *f, const void *state, size_t *size);
+dy_fmu_status dy_fmu_serialize_state(dy_fmu *f, const void *state, unsigned char *bytes,
+                                     size_t size);
+dy_fmu_status dy_fmu_deserialize_state(dy_fmu *f, const unsigned char *bytes, size_t size,
+                                       void **state);
 
 /* Co-simulation: integrates from f->t to f->t + h with CVODE, handling the
  * events on the way (dy_fmu_cvode.c); *terminated set when a stop event fired. */

@@ -174,6 +174,8 @@ typedef struct dy_model {
     int n_loops;
     dy_loops *loops;
     const char *const *loop_messages; /* [n_loops]                          */
+    /* the length of loops->guess: an FMU instance keeps its own guesses (dy_fmu.c) */
+    int n_loop_guesses;
 
     /* every variable with a value reference, in reference order */
     int n_variables;

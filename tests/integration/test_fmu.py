@@ -178,23 +178,26 @@ def _unzipped(fmu: Path) -> str:
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_functions_not_provided_are_errors_that_name_themselves(fmi, fmu_of, capfd):
     from fmpy.fmi1 import FMICallException
-    from fmpy.fmi3 import FMU3Model
+    from fmpy.fmi2 import FMU2Slave
+    from fmpy.fmi3 import FMU3Slave
     fmu = fmu_of(EXAMPLES / "hydraulic" / "p_polynomial.yaml", fmi)
     description = read_model_description(str(fmu))
-    identifier = description.modelExchange.modelIdentifier
-    kind, real = (FMU2Model, "Real") if fmi == 2 else (FMU3Model, "Float64")
+    identifier = description.coSimulation.modelIdentifier
+    kind, real = (FMU2Slave, "Real") if fmi == 2 else (FMU3Slave, "Float64")
     guid = description.guid if fmi == 2 else description.instantiationToken
     model = kind(guid=guid, unzipDirectory=_unzipped(fmu), modelIdentifier=identifier)
     model.instantiate()
-    get_state, get_integers = ((model.getFMUstate, model.getInteger) if fmi == 2
-                               else (model.getFMUState, model.getInt32))
+    output_derivatives, get_integers = ((model.getRealOutputDerivatives, model.getInteger)
+                                        if fmi == 2 else
+                                        (model.getOutputDerivatives, model.getInt32))
     with pytest.raises(FMICallException):
-        get_state()
+        output_derivatives([1], [1])
     assert get_integers([]) == []  # no values of a type without variables: ok
     with pytest.raises(FMICallException):
         get_integers([1])
     log = capfd.readouterr().out
-    assert f"fmi{fmi}GetFMU{'s' if fmi == 2 else 'S'}tate is not provided by this FMU" in log
+    name = "fmi2GetRealOutputDerivatives" if fmi == 2 else "fmi3GetOutputDerivatives"
+    assert f"{name} is not provided by this FMU" in log
     assert f"fmi{fmi}Get{'Integer' if fmi == 2 else 'Int32'}: " in log
     assert f"has only {real} variables" in log
     model.freeInstance()

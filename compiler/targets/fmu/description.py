@@ -79,6 +79,7 @@ def fmi2_description(model: DerivedModel, stem: str, kinds: tuple[str, ...],
         generationTool=GENERATION_TOOL, variableNamingConvention="structured",
         numberOfEventIndicators=str(_event_count(model))))
     capabilities = dict(modelIdentifier=stem, canNotUseMemoryManagementFunctions="true",
+                        canGetAndSetFMUstate="true", canSerializeFMUstate="true",
                         providesDirectionalDerivative=_bool(_has_jacobian(model)))
     if ME in kinds:
         _source_files(ET.SubElement(root, "ModelExchange", capabilities), sources)
@@ -100,7 +101,8 @@ def fmi3_description(model: DerivedModel, stem: str, kinds: tuple[str, ...]
         fmiVersion="3.0", modelName=model.name, instantiationToken="@GUID@",
         description=model.doc.strip(), generationTool=GENERATION_TOOL,
         variableNamingConvention="structured"))
-    capabilities = dict(modelIdentifier=stem,
+    capabilities = dict(modelIdentifier=stem, canGetAndSetFMUState="true",
+                        canSerializeFMUState="true",
                         providesDirectionalDerivatives=_bool(_has_jacobian(model)))
     if ME in kinds:
         ET.SubElement(root, "ModelExchange", capabilities)
