@@ -237,8 +237,7 @@ const dy_variable *dy_fmu_variable(const dy_fmu *f, unsigned int vr)
     return NULL;
 }
 
-/* Calls of the model that may run torn loops: a failed Newton iteration is an error. */
-static dy_fmu_status loops_checked(const dy_fmu *f)
+dy_fmu_status dy_fmu_loops_checked(const dy_fmu *f)
 {
     const dy_model *m = f->m;
     if (!dy_loop_failed(m))
@@ -256,7 +255,7 @@ dy_fmu_status dy_fmu_derivatives(dy_fmu *f, const double **xdot)
     dy_clear_loops(m);
     dy_call_model(m->rhs_d, m->rhs, f->t, f->x, f->p, f->d, f->xdot);
     f->xdot_valid = !dy_loop_failed(m);
-    return loops_checked(f);
+    return dy_fmu_loops_checked(f);
 }
 
 static dy_fmu_status columns(dy_fmu *f)
@@ -267,7 +266,7 @@ static dy_fmu_status columns(dy_fmu *f)
     dy_clear_loops(m);
     dy_call_model(m->columns_d, m->columns, f->t, f->x, f->p, f->d, f->y);
     f->y_valid = !dy_loop_failed(m);
-    return loops_checked(f);
+    return dy_fmu_loops_checked(f);
 }
 
 dy_fmu_status dy_fmu_get(dy_fmu *f, unsigned int vr, double *value)
@@ -349,58 +348,6 @@ void dy_fmu_indicators(dy_fmu *f, double *g)
 {
     if (f->m->n_events > 0)
         dy_events_roots(f->m, f->t, f->x, f->p, f->d, g);
-}
-
-/* The slot of vr's variable if it is of this kind, else -1 (logged). */
-static int slot_of(dy_fmu *f, unsigned int vr, dy_kind kind, const char *role)
-{
-    const dy_variable *v = dy_fmu_variable(f, vr);
-    if (v == NULL)
-        return -1;
-    if (v->kind != kind) {
-        dy_fmu_error(f, "directional derivatives of %s: %s is not a %s (dynco gives "
-                     "the analytic Jacobian, derivatives with respect to states)",
-                     f->m->name, v->name, role);
-        return -1;
-    }
-    return v->slot;
-}
-
-/* J[row][column] from the model's nonzeros (dy_model.h: by compressed columns). */
-static double jacobian_entry(const dy_model *m, const double *nonzeros, int row, int column)
-{
-    int k;
-    for (k = m->jac_column_start[column]; k < m->jac_column_start[column + 1]; ++k)
-        if (m->jac_row[k] == row)
-            return nonzeros[k];
-    return 0.0;
-}
-
-dy_fmu_status dy_fmu_directional(dy_fmu *f, const unsigned int *unknowns, size_t n_unknowns,
-                                 const unsigned int *knowns, size_t n_knowns,
-                                 const double *dv_known, double *dv_unknown)
-{
-    const dy_model *m = f->m;
-    size_t i, j;
-    if (m->jac == NULL && m->jac_d == NULL)
-        return dy_fmu_error(f, "%s has no analytic Jacobian", m->name);
-    dy_clear_loops(m);
-    dy_call_model(m->jac_d, m->jac, f->t, f->x, f->p, f->d, f->J);
-    if (loops_checked(f) != DY_FMU_OK)
-        return DY_FMU_ERROR;
-    for (i = 0; i < n_unknowns; ++i) {
-        int row = slot_of(f, unknowns[i], DY_DERIVATIVE, "state derivative");
-        if (row < 0)
-            return DY_FMU_ERROR;
-        dv_unknown[i] = 0.0;
-        for (j = 0; j < n_knowns; ++j) {
-            int column = slot_of(f, knowns[j], DY_STATE, "state");
-            if (column < 0)
-                return DY_FMU_ERROR;
-            dv_unknown[i] += jacobian_entry(m, f->J, row, column) * dv_known[j];
-        }
-    }
-    return DY_FMU_OK;
 }
 
 int dy_fmu_due(const dy_fmu *f)

@@ -102,8 +102,13 @@ dy_fmu_status dy_fmu_derivatives(dy_fmu *f, const double **xdot);
 /* The events' indicators; a timed event's is held at 1 (FMI schedules it by
  * its time instead). */
 void dy_fmu_indicators(dy_fmu *f, double *g);
-/* dv_unknown = J dv_known for derivatives (unknowns) and states (knowns), J
- * the model's analytic Jacobian. */
+/* After calls of the model that may run torn loops: an error (logged) when a
+ * Newton iteration failed. */
+dy_fmu_status dy_fmu_loops_checked(const dy_fmu *f);
+/* dv_unknown = J dv_known (dy_fmu_directional.c): unknowns derivatives, recorded
+ * variables (outputs) or states, knowns states or inputs. Derivatives with
+ * respect to states alone multiply the model's analytic Jacobian; any other
+ * pair is a central difference quotient along dv_known. */
 dy_fmu_status dy_fmu_directional(dy_fmu *f, const unsigned int *unknowns, size_t n_unknowns,
                                  const unsigned int *knowns, size_t n_knowns,
                                  const double *dv_known, double *dv_unknown);

@@ -80,7 +80,7 @@ def fmi2_description(model: DerivedModel, stem: str, kinds: tuple[str, ...],
         numberOfEventIndicators=str(_event_count(model))))
     capabilities = dict(modelIdentifier=stem, canNotUseMemoryManagementFunctions="true",
                         canGetAndSetFMUstate="true", canSerializeFMUstate="true",
-                        providesDirectionalDerivative=_bool(_has_jacobian(model)))
+                        providesDirectionalDerivative="true")
     if ME in kinds:
         _source_files(ET.SubElement(root, "ModelExchange", capabilities), sources)
     if CS in kinds:
@@ -103,7 +103,7 @@ def fmi3_description(model: DerivedModel, stem: str, kinds: tuple[str, ...]
         variableNamingConvention="structured"))
     capabilities = dict(modelIdentifier=stem, canGetAndSetFMUState="true",
                         canSerializeFMUState="true",
-                        providesDirectionalDerivatives=_bool(_has_jacobian(model)))
+                        providesDirectionalDerivatives="true")
     if ME in kinds:
         ET.SubElement(root, "ModelExchange", capabilities)
     if CS in kinds:
@@ -246,10 +246,6 @@ def _indices(variables: list[Scalar]) -> dict[str, int]:
 
 def _event_count(model: DerivedModel) -> int:
     return len(model.events.events) if model.events is not None else 0
-
-
-def _has_jacobian(model: DerivedModel) -> bool:
-    return model.analytic_jacobian and bool(model.states)
 
 
 def _bool(value: bool) -> str:
