@@ -79,7 +79,8 @@ def fmi2_description(model: DerivedModel, stem: str, kinds: tuple[str, ...],
         generationTool=GENERATION_TOOL, variableNamingConvention="structured",
         numberOfEventIndicators=str(_event_count(model))))
     capabilities = dict(modelIdentifier=stem, canNotUseMemoryManagementFunctions="true",
-                        providesDirectionalDerivative=_bool(_has_jacobian(model)))
+                        canGetAndSetFMUstate="true", canSerializeFMUstate="true",
+                        providesDirectionalDerivative="true")
     if ME in kinds:
         _source_files(ET.SubElement(root, "ModelExchange", capabilities), sources)
     if CS in kinds:
@@ -100,8 +101,9 @@ def fmi3_description(model: DerivedModel, stem: str, kinds: tuple[str, ...]
         fmiVersion="3.0", modelName=model.name, instantiationToken="@GUID@",
         description=model.doc.strip(), generationTool=GENERATION_TOOL,
         variableNamingConvention="structured"))
-    capabilities = dict(modelIdentifier=stem,
-                        providesDirectionalDerivatives=_bool(_has_jacobian(model)))
+    capabilities = dict(modelIdentifier=stem, canGetAndSetFMUState="true",
+                        canSerializeFMUState="true",
+                        providesDirectionalDerivatives="true")
     if ME in kinds:
         ET.SubElement(root, "ModelExchange", capabilities)
     if CS in kinds:
@@ -244,10 +246,6 @@ def _indices(variables: list[Scalar]) -> dict[str, int]:
 
 def _event_count(model: DerivedModel) -> int:
     return len(model.events.events) if model.events is not None else 0
-
-
-def _has_jacobian(model: DerivedModel) -> bool:
-    return model.analytic_jacobian and bool(model.states)
 
 
 def _bool(value: bool) -> str:
