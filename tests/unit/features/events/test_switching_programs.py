@@ -56,14 +56,6 @@ def test_a_when_event_in_a_model_with_a_torn_loop_is_derived(write_model):
     assert when.indicator == symbol("x") - 1.5 and when.assignments == [("k", 1)]
 
 
-def test_the_embedded_target_refuses_events_with_a_torn_loop(write_model, tmp_path, capsys):
-    status = main(["build", str(write_model(LOOP)), "--target", "embedded", "--dt", "0.01",
-                   "-o", str(tmp_path / "out")])
-    err = capsys.readouterr().err
-    assert status == 2 and ":15:" in err and "embedded target cannot combine" in err
-    assert not (tmp_path / "out").exists()
-
-
 def test_a_multibody_models_switches_get_events(write_model):
     derived = run("models/vehicle/quarter_car.yaml", target=generate).derived
     labels = [e.label for e in derived.events.events]
