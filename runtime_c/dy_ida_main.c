@@ -151,7 +151,8 @@ static void report_static_states(const dy_model *m)
     for (i = 0; i < m->n_differential; ++i)
         fprintf(dy_messages(), "%s %s", i ? "," : "", m->state_names[i]);
     fputs(" at the start values: where they no longer determine the other unknowns, "
-          "the model needs dynamic state selection, which dynco does not do", dy_messages());
+          "the model needs dynamic state selection, which dynco does only for one "
+          "constraint choosing between two states that no event sets", dy_messages());
 }
 
 static void report_failure(const solver *s, const run_state *rs, int flag,

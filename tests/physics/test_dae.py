@@ -35,14 +35,15 @@ def test_cartesian_pendulum_on_ida_follows_the_angle_form(write_model):
 
 
 def test_a_start_value_ida_cannot_honour_is_a_warning(write_model, capsys):
-    """y declared off the circle: IDACalcIC puts it back on and says so."""
+    """y declared off the circle: IDACalcIC puts it back on and says so, naming the slot
+    of dynamic state selection that holds y at the start."""
     text = PENDULUM.replace("y: {start: -L*cos(theta0),", "y: {start: -0.8,")
     res = simulate(write_model(text), stop_time=0.5)
     err = capsys.readouterr().err
-    assert "warning: the start value -0.8 of y cannot be honoured: the constraints make it " \
-           "-0.87758256" in err, err
+    assert "warning: the start value -0.8 of y_or_x cannot be honoured: the constraints make " \
+           "it -0.87758256" in err, err
     np.testing.assert_allclose(res.y[0], -np.sqrt(L**2 - res.x[0]**2), rtol=1e-9)
-    assert "warning" not in err.replace("warning: the start value -0.8 of y", "")
+    assert "warning" not in err.replace("warning: the start value -0.8 of y_or_x", "")
 
 
 def test_rigid_inertias_accelerate_as_one(write_model):
@@ -115,9 +116,12 @@ def test_consistent_velocities_from_a_swinging_start(write_model):
 
 
 def test_a_static_state_choice_that_turns_singular_is_reported(write_model):
-    """From theta0 = 1.2 the states are y and vy, which do not determine x at the bottom:
-    IDA stops, says why, and the rows before are kept."""
-    text = PENDULUM.replace("theta0: {value: 0.5}", "theta0: {value: 1.2}")
+    """From theta0 = 1.2 the states are y and vy, which do not determine x at the bottom.
+    An event that sets vx (never firing here) keeps the choice static (dynamic state
+    selection would move vx between slots): IDA stops, says why, and the rows before
+    are kept."""
+    text = PENDULUM.replace("theta0: {value: 0.5}", "theta0: {value: 1.2}").replace(
+        "experiment:", "events:\n  - when: time > 100\n    set: {vx: 0}\nexperiment:")
     with pytest.raises(SimulationFailed) as failed:
         simulate(write_model(text), stop_time=4)
     assert "solver failed at t = " in failed.value.message

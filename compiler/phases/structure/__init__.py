@@ -31,6 +31,7 @@ from dynco.compiler.phases.structure.discrete import schedule
 from dynco.compiler.phases.structure.index_reduction import (Reduced, default_parameters,
                                                              expanded_definitions, reduce_index)
 from dynco.compiler.phases.structure.linear import sparse_solution
+from dynco.compiler.phases.structure.state_selection import dynamic_selection
 from dynco.compiler.phases.structure.tearing import tear
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.resolve import LIBRARY
@@ -179,14 +180,21 @@ def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Record
     guesses = [_guess(flat, u.name) for u in unknowns]
     n_differential = len(derivatives)
     declared = [i >= n_differential and u.name in flat.states for i, u in enumerate(unknowns)]
+    implicit = ImplicitSystem(unknowns, derivatives, residuals, guesses, declared, expanded,
+                              reduced.differentiated > 0)
+    discrete_variables = list(flat.events.variables.values())
+    events = flat.located_events
+    selection = dynamic_selection(flat, reduced.alternative, implicit)
+    if selection is not None:
+        implicit = selection.implicit
+        discrete_variables.append(selection.variable)
+        events = [*events, selection.event]
     return OdeSystem(
         flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
         [], [], outputs=[(n, out.expr) for n, out in flat.outputs.items()],
         variables=recording.variables, experiment=flat.experiment, units=recording.units,
         aliases=recording.aliases, discrete=schedule(flat),
-        discrete_variables=list(flat.events.variables.values()), events=flat.located_events,
-        implicit=ImplicitSystem(unknowns, derivatives, residuals, guesses, declared, expanded,
-                                reduced.differentiated > 0))
+        discrete_variables=discrete_variables, events=events, implicit=implicit)
 
 
 @dataclass

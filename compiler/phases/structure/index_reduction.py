@@ -22,14 +22,15 @@ of their derivatives as they are equations, such that the Jacobian of the equati
 respect to the chosen ones is non-singular; the next level chooses among the chosen ones
 with one derivative less.
 
-The choice (static: it never switches at run time) is the heuristic of `_choose_columns`:
+The choice is the heuristic of `_choose_columns` (static, except where one constraint
+chose between two states at every level: `Alternative`, which state_selection.py
+switches at run time):
 a derivative whose variable is not a declared state (a derivative of a derivative, or of
 an algebraic variable) becomes a dummy before one of a declared state, so that the states
 the user listed stay states where they can; among equals, Gaussian elimination on the
 Jacobian at the start values (declared start values and parameter values; every other
 unknown taken as 0) takes the largest pivot, and the later-declared variable on a tie.
-When no choice is regular at the start values the model would need dynamic state
-selection, and it is refused.
+When no choice is regular at the start values the model is refused.
 """
 from __future__ import annotations
 
@@ -69,6 +70,21 @@ class Reduced:
     algebraic ones (demoted states, dummy derivatives, undefined variables)."""
     differentiated: int = 0
     """How many equations were differentiated; 0: the model needed no reduction."""
+    alternative: Alternative | None = None
+    """The other choice of states, where one constraint chooses between two."""
+
+
+@dataclass
+class Alternative:
+    """One constraint's other regular choice of dummy derivatives (dynamic state
+    selection, structure/state_selection.py): per level where the constraint chose one of
+    two declared states' derivatives, the state it kept and the one it demoted; and the
+    lowest level's equation, whose Jacobian entries for the two are the pivots."""
+
+    pairs: list[tuple[str, str]]
+    """(kept, demoted) of the static choice, the lowest derivative level last."""
+    pivot_equation: sympy.Expr
+    """The lowest level's equation (the constraint differentiated once)."""
 
 
 @dataclass
@@ -129,12 +145,12 @@ def reduce_index(flat: FlatModel, residuals: list[tuple[FlatEquation, sympy.Expr
         unknowns = {variables.at(n, 1): f"der({n})" for n in flat.states}
         unknowns.update({symbol(n): n for n in undefined})
         return Reduced(equations, list(flat.states), [], unknowns)
-    dummies = _dummy_derivatives(versions, variables, flat, equations)
+    dummies, alternative = _dummy_derivatives(versions, variables, flat, equations)
     differential, unknowns = _final_unknowns(variables, dummies, flat)
     final = [(_differentiated_equation(equations[v.origin][0], v.order), v.residual)
              for v in versions]
     demoted = [n for n in flat.states if n not in differential]
-    return Reduced(final, differential, demoted, unknowns, len(differentiated))
+    return Reduced(final, differential, demoted, unknowns, len(differentiated), alternative)
 
 
 def expanded_definitions(definitions: dict[sympy.Symbol, sympy.Expr]
@@ -311,8 +327,9 @@ def _time_derivative(expr: sympy.Expr, variables: _Variables) -> sympy.Expr:
 # ---- dummy derivatives -------------------------------------------------------------
 
 def _dummy_derivatives(versions: list[_Version], variables: _Variables, flat: FlatModel,
-                       equations) -> set[sympy.Symbol]:
-    """Mattsson-Söderlind, level by level from the most differentiated equations."""
+                       equations) -> tuple[set[sympy.Symbol], Alternative | None]:
+    """Mattsson-Söderlind, level by level from the most differentiated equations; and the
+    other choice where each level's declared-state pick is one of exactly two."""
     by_origin: dict[int, dict[int, _Version]] = {}
     for version in versions:
         by_origin.setdefault(version.origin, {})[version.order] = version
@@ -322,13 +339,42 @@ def _dummy_derivatives(versions: list[_Version], variables: _Variables, flat: Fl
                                   if _is_highest_derivative(s, variables)}, variables)
     values = _start_values(flat)
     dummies: set[sympy.Symbol] = set()
+    swaps: list[tuple[sympy.Symbol, sympy.Symbol] | None] = []
     while level:
         chosen = _choose_columns(level, candidates, variables, values, equations)
         dummies.update(chosen)
+        swaps.append(_two_way_pick(candidates, chosen, variables))
+        lowest = level
         level = [by_origin[v.origin][v.order - 1] for v in level if v.order > 1]
         candidates = _by_declaration({_lower(s, variables) for s in chosen
                                       if variables.symbols[s][1] > 1}, variables)
-    return dummies
+    return dummies, _alternative(swaps, lowest, dummies, variables, flat)
+
+
+def _two_way_pick(candidates: list[sympy.Symbol], chosen: list[sympy.Symbol],
+                  variables: _Variables) -> tuple[sympy.Symbol, sympy.Symbol] | None:
+    """(the pick, the other) where a level picked one of exactly two declared states'
+    derivatives (the rest of its picks free)."""
+    declared = [c for c in candidates if not _is_free_choice(c, variables)]
+    picked = [c for c in chosen if c in declared]
+    if len(declared) != 2 or len(picked) != 1:
+        return None
+    return picked[0], next(c for c in declared if c != picked[0])
+
+
+def _alternative(swaps, lowest: list[_Version], dummies: set[sympy.Symbol],
+                 variables: _Variables, flat: FlatModel) -> Alternative | None:
+    """The other choice when every level's declared pick is two-way, one constraint at
+    the lowest level, and the other choice keeps only declared states."""
+    if len(lowest) != 1 or not swaps or None in swaps:
+        return None
+    others = (dummies - {pick for pick, _ in swaps}) | {other for _, other in swaps}
+    try:
+        _final_unknowns(variables, others, flat)
+    except DyncoError:
+        return None
+    return Alternative([(variables.symbols[other][0], variables.symbols[pick][0])
+                        for pick, other in swaps], lowest[0].residual)
 
 
 def _is_highest_derivative(sym: sympy.Symbol, variables: _Variables) -> bool:
@@ -428,9 +474,9 @@ def _refuse_dynamic(level, candidates, rows, equations) -> None:
     names = ", ".join(c.name for c in candidates)
     raise DyncoError(
         f"index reduction needs dummy derivatives among {names} for `{eq.text}` and its "
-        "derivatives, and every choice is singular at the start values; dynco selects "
-        "them once, statically, and this model would need them switched at run time "
-        "(dynamic state selection)", eq.loc,
+        "derivatives, and every choice is singular at the start values; dynco chooses "
+        "them at the start values (and switches them later only between two regular "
+        "choices: dynamic state selection)", eq.loc,
         "start the model where the constraint's Jacobian is regular, or write it in "
         "coordinates that need no switching (e.g. an angle instead of x and y)")
 

@@ -99,15 +99,18 @@ experiment: {stop_time: 40, output_interval: 0.5, rtol: 1e-8, atol: 1e-12, solve
 
 
 def test_pendulum_keeps_x_and_vx_as_states_and_goes_to_ida(write_model):
-    """|y| > |x| at the start: the dummies are der(y) and der(vy), the states x and vx,
-    and the constraint stays nonlinear in y, so IDA solves it."""
+    """|y| > |x| at the start: the dummies are der(y) and der(vy), the states x and vx
+    (in the slots x_or_y, vx_or_vy of dynamic state selection, which swap them with y
+    and vy: structure/state_selection.py), and the constraint stays nonlinear in y, so
+    IDA solves it."""
     system = run(write_model(PENDULUM), through="structure").system
     dae = system.implicit
     assert dae is not None and dae.reduced
-    assert [u.name for u in dae.unknowns[:2]] == ["x", "vx"]
-    assert [d.name for d in dae.derivatives] == ["der(x)", "der(vx)"]
+    assert [u.name for u in dae.unknowns[:2]] == ["x_or_y", "vx_or_vy"]
+    assert [d.name for d in dae.derivatives] == ["der(x_or_y)", "der(vx_or_vy)"]
     algebraic = {u.name for u in dae.unknowns[2:]}
-    assert {"y", "vy", "tension", "der(y)", "der(vy)", "der(der(y))", "der(der(x))"} == algebraic
+    assert {"y_or_x", "vy_or_vx", "tension", "der(y_or_x)", "der(vy_or_vx)", "der(der(y))",
+            "der(der(x))"} == algebraic
     assert len(dae.residuals) == len(dae.unknowns) == 9
     assert dae.declared == [False, False, True, True] + [False] * 5
 
@@ -116,7 +119,7 @@ def test_pendulum_started_near_the_horizontal_keeps_y(write_model):
     """The pivot follows the start values: with |x| > |y| y and vy stay states."""
     text = PENDULUM.replace("theta0: {value: 0.5}", "theta0: {value: 1.4}")
     dae = run(write_model(text), through="structure").system.implicit
-    assert [u.name for u in dae.unknowns[:2]] == ["y", "vy"]
+    assert [u.name for u in dae.unknowns[:2]] == ["y_or_x", "vy_or_vx"]
 
 
 def test_rigid_inertias_become_an_ode_in_the_first_inertia(write_model):

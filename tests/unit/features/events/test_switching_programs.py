@@ -1,15 +1,16 @@
 """Switches and events in models that solve torn loops or linear systems in C, and on the
 CasADi path (compiler/phases/derive/switching.py, without a C compiler): frozen in every
-block, events named by their equation's line, the embedded target's refusal."""
+block, events named by their equation's line, the embedded events reading the loops."""
 from __future__ import annotations
 
 import sympy
 import pytest
 
-from dynco.compiler.cli import main
 from dynco.compiler.phases import derive as derive_phase
 from dynco.compiler.phases.derive import derive
 from dynco.compiler.pipeline import run
+from dynco.compiler.targets.embedded.build import embedded_target
+from dynco.compiler.targets.embedded.codegen import EmbeddedOptions
 from dynco.compiler.targets.simulation import generate
 from dynco.dsl.expr import symbol
 
@@ -56,12 +57,16 @@ def test_a_when_event_in_a_model_with_a_torn_loop_is_derived(write_model):
     assert when.indicator == symbol("x") - 1.5 and when.assignments == [("k", 1)]
 
 
-def test_the_embedded_target_refuses_events_with_a_torn_loop(write_model, tmp_path, capsys):
-    status = main(["build", str(write_model(LOOP)), "--target", "embedded", "--dt", "0.01",
-                   "-o", str(tmp_path / "out")])
-    err = capsys.readouterr().err
-    assert status == 2 and ":15:" in err and "embedded target cannot combine" in err
-    assert not (tmp_path / "out").exists()
+def test_the_embedded_events_of_a_torn_loop_solve_it_where_they_read_it(write_model):
+    """The condition reads only x; the loop, which reads k, is solved in the outputs after
+    the actions (tests/integration/test_embedded_event_loops.py runs such loops)."""
+    options = EmbeddedOptions(method="rk4", dt=0.01)
+    text = LOOP.replace("when: x > 1.5", "when: y < 0.2")
+    code = run(write_model(text), target=embedded_target(options)).code.files["loop_switch.c"]
+    indicators = code[code.index("static void event_indicators"):]
+    indicators = indicators[:indicators.index("\n}\n")]
+    assert "evaluate(p, d, u, t, x, &s->loops, v);" in indicators
+    assert "static void evaluate(const loop_switch_real *p, const loop_switch_real *d," in code
 
 
 def test_a_multibody_models_switches_get_events(write_model):
