@@ -58,8 +58,8 @@ def test_a_when_event_in_a_model_with_a_torn_loop_is_derived(write_model):
 
 
 def test_the_embedded_events_of_a_torn_loop_solve_it_where_they_read_it(write_model):
-    """The condition reads only x; the loop, which reads k, is solved in the outputs after
-    the actions (tests/integration/test_embedded_event_loops.py runs such loops)."""
+    """A condition on the loop's y solves the loop first, the program taking the discrete
+    slots (tests/integration/test_embedded_event_loops.py runs such loops)."""
     options = EmbeddedOptions(method="rk4", dt=0.01)
     text = LOOP.replace("when: x > 1.5", "when: y < 0.2")
     code = run(write_model(text), target=embedded_target(options)).code.files["loop_switch.c"]
@@ -67,7 +67,6 @@ def test_the_embedded_events_of_a_torn_loop_solve_it_where_they_read_it(write_mo
     indicators = indicators[:indicators.index("\n}\n")]
     assert "evaluate(p, d, u, t, x, &s->loops, v);" in indicators
     assert "static void evaluate(const loop_switch_real *p, const loop_switch_real *d," in code
-
 
 def test_a_multibody_models_switches_get_events(write_model):
     derived = run("models/vehicle/quarter_car.yaml", target=generate).derived
