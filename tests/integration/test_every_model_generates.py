@@ -36,7 +36,8 @@ def digest(files):
 found = {}
 for path in EVERY_MODEL:
     derived = pipeline.run(path).derived
-    found[str(path)] = [digest(generate(derived).files), None if derived.implicit else
+    no_loop = derived.implicit or (derived.program is not None and derived.discrete)
+    found[str(path)] = [digest(generate(derived).files), None if no_loop else
                         digest(embedded_target(embedded_options(
                             pipeline.read(path), derived, "rk4"))(derived).files)]
 print(json.dumps(found))
@@ -70,6 +71,11 @@ def test_every_embedded_method_builds_warning_free(path: Path, tmp_path: Path):
     derived = pipeline.run(model_ir).derived
     if derived.implicit is not None:  # simulated by IDA: there is no fixed-step loop
         with pytest.raises(DyncoError, match="is a DAE simulated by IDA"):
+            generate_embedded(derived, derived.column_names[:derived.n_outputs],
+                              embedded_options(model_ir, derived, METHODS[0]))
+        return
+    if derived.program is not None and derived.discrete is not None:  # refused, located
+        with pytest.raises(DyncoError, match="discrete blocks and solves linear systems"):
             generate_embedded(derived, derived.column_names[:derived.n_outputs],
                               embedded_options(model_ir, derived, METHODS[0]))
         return

@@ -142,6 +142,12 @@ def generate_embedded(model: DerivedModel, output_names: list[str],
                          "write the model in coordinates that make it an ODE")
     if getattr(model, "discrete", None) is not None:
         _check_sample_steps(model, options)
+    if model.program is not None and getattr(model, "discrete", None) is not None:
+        raise DyncoError(f"{model.name} has discrete blocks and solves linear systems or "
+                         "nonlinear loops numerically, which the embedded target cannot "
+                         "combine yet", model.discrete.loc, "simulate it; the fixed-step loop "
+                         "takes discrete blocks in models without multibody sections or "
+                         "algebraic loops")
     if model.program is not None and model.events is not None:
         raise DyncoError(f"{model.name} has events and solves linear systems or nonlinear "
                          "loops numerically, which the embedded target cannot combine yet",
