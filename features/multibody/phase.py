@@ -127,7 +127,8 @@ class _Jourdain:
 
     # -- time derivatives of local expressions ----------------------------------------
     def rate(self, expr: sympy.Expr) -> sympy.Expr:
-        """d/dt of an expression of coordinates, speeds and time, without the z' terms."""
+        """d/dt of an expression of coordinates, speeds, time and geometry variables,
+        without the z' terms."""
         total = sympy.diff(expr, TIME) + self.signal_rates.rate_terms(expr, self.rate)
         for coord in expr.free_symbols & self.rates.keys():
             total += sympy.diff(expr, coord) * self.rates[coord]
