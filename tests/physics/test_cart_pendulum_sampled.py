@@ -7,7 +7,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from dynco.compiler import simulate
-from tests.conftest import EXAMPLES
+from dynco.compiler.targets.embedded.build import build_embedded
+from tests.conftest import EXAMPLES, run_host
 
 M, m, LC, G, X_REF, PERIOD = 1.0, 0.3, 0.4, 9.81, 0.5, 0.02
 J = m * (2 * LC) ** 2 / 12
@@ -36,8 +37,11 @@ def sampled_reference(stop: float) -> tuple[np.ndarray, np.ndarray]:
     return np.array(states), np.array(forces)
 
 
+MODEL = EXAMPLES / "rigid" / "cart_pendulum_sampled.yaml"
+
+
 def test_sampled_state_feedback_balances_the_pendulum():
-    res = simulate(EXAMPLES / "rigid" / "cart_pendulum_sampled.yaml")
+    res = simulate(MODEL)
     states, forces = sampled_reference(6.0)
     times = PERIOD * np.arange(len(forces))
     at_samples = np.searchsorted(res.time, times - 1e-9)
@@ -50,3 +54,13 @@ def test_sampled_state_feedback_balances_the_pendulum():
     assert held.all()  # the force holds between samples
     assert abs(res.x[-1] - X_REF) < 1e-4 and abs(res.th[-1]) < 1e-5
     assert res.th.min() < -0.05  # it caught the pendulum: leaned back across upright
+
+
+def test_the_fixed_step_loop_runs_the_controller(tmp_path):
+    """RK4 at 2 ms, the controller every tenth step: the same samples to 1e-6."""
+    res = run_host(build_embedded(MODEL, tmp_path / "loop", measure=False, method="rk4",
+                                  dt=0.002))
+    states, _ = sampled_reference(6.0)
+    at_samples = np.searchsorted(res.time, PERIOD * np.arange(len(states)) - 1e-9)
+    loop_states = np.stack([res.x, res.th, res.v, res.w], axis=1)[at_samples]
+    np.testing.assert_allclose(loop_states, states, rtol=0, atol=1e-6)
