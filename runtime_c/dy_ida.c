@@ -229,7 +229,7 @@ static const dy_stepper_ops ida_ops = {
     ida_root_init, IDASetRootDirection, IDASetNoInactiveRootWarn, IDAGetRootInfo,
     IDAGetReturnFlagName, IDAGetNumSteps, IDAGetLastStep, IDAGetErrWeights,
     IDAGetEstLocalErrors, never_stiff_failure, ida_print_stats, ida_free,
-    report_cause, "no consistent values"};
+    report_cause, "no consistent values", NULL};
 
 #if IDA_ROOT_RETURN != DY_STEP_ROOT || IDA_TOO_MUCH_WORK != DY_STEP_TOO_MUCH_WORK || \
     IDA_NORMAL != DY_NORMAL

@@ -60,6 +60,7 @@ typedef struct {
     void (*report_cause)(const dy_stepper *s, const dy_callbacks *rs);
     /* what a failed reset is reported as, before "after the event/sample" */
     const char *reset_failure;
+    dy_counter rhs_evals; /* NULL: auto counts steps instead */
 } dy_stepper_ops;
 
 struct dy_stepper {
@@ -89,6 +90,9 @@ int dy_cvode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                     int method, dy_callbacks *rs, double t0, const double *x0);
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                      dy_callbacks *rs, double t0, const double *x0);
+/* The order of the table dy_arkode_create sets for o, and the stability limit
+ * of its steps: the largest |h lambda| on the negative real axis it takes. */
+int dy_arkode_order(const dy_options *o, double *stability_limit);
 /* IDA BDF for a DAE (m->residual), its unknowns made consistent at t0. */
 int dy_ida_create(dy_stepper *s, const dy_model *m, const dy_options *o, int method,
                   dy_callbacks *rs, double t0, const double *x0);
