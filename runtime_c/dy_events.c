@@ -133,6 +133,11 @@ void dy_events_roots(const dy_model *m, double t, const double *x, const double 
             g[k] = 1.0;
 }
 
+int dy_events_holds(const dy_model *m, int k, double g)
+{
+    return condition_holds(m, k, g);
+}
+
 int *dy_events_directions(const dy_model *m)
 {
     int *direction = malloc((size_t)m->n_events * sizeof *direction), k;

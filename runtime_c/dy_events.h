@@ -53,6 +53,9 @@ void dy_events_free(dy_events *ev);
  * is held away from zero. */
 void dy_events_roots(const dy_model *m, double t, const double *x, const double *p,
                      const double *d, double *g);
+/* Whether event k's condition holds at indicator value g (its direction and
+ * inclusiveness). */
+int dy_events_holds(const dy_model *m, int k, double g);
 /* A heap copy of the events' root directions, which the integrators' SetRootDirection
  * takes as a non-const array (and copies); NULL when out of memory. Free it. */
 int *dy_events_directions(const dy_model *m);

@@ -4,9 +4,9 @@
  *
  * Compiled with the standard's fmi3Functions.h, taken from the installed fmpy
  * package (compiler/targets/fmu/build.py). Every variable is a Float64; value
- * reference 0 is time. FMI 3 lists event indicators as variables, which the
- * storage layout does not give: a model with events is refused before this
- * file is built, its samples are time events. Clocks, adjoint
+ * reference 0 is time. FMI 3 lists event indicators as variables: they take
+ * the references after the layout's last (first_indicator); samples are time
+ * events. Clocks, adjoint
  * and output derivatives, intermediate updates and scheduled execution are
  * not provided (the model description says so).
  */
@@ -21,6 +21,7 @@ typedef struct {
     dy_fmu *fmu;
     fmi3InstanceEnvironment environment;
     fmi3LogMessageCallback log;
+    int early_return_allowed; /* co-simulation: fmi3DoStep may say it returned early */
 } instance;
 
 static const fmi3Status STATUS[] = {fmi3OK, fmi3Warning, fmi3Discard, fmi3Error};
@@ -92,14 +93,18 @@ fmi3Instance fmi3InstantiateCoSimulation(
 {
     (void)instanceName; (void)resourcePath; (void)visible; (void)loggingOn;
     (void)requiredIntermediateVariables; (void)nRequiredIntermediateVariables;
-    (void)intermediateUpdate; (void)earlyReturnAllowed;
+    instance *c;
+    (void)intermediateUpdate;
     if (eventModeUsed) { /* canHandleEvents is false in the model description */
         if (logMessage)
             logMessage(environment, fmi3Error, "logStatusError",
                        "this FMU handles its events inside fmi3DoStep (no event mode)");
         return NULL;
     }
-    return instantiate(token, 1, environment, logMessage);
+    c = instantiate(token, 1, environment, logMessage);
+    if (c != NULL)
+        c->early_return_allowed = earlyReturnAllowed;
+    return c;
 }
 
 fmi3Instance fmi3InstantiateScheduledExecution(
@@ -148,6 +153,26 @@ fmi3Status fmi3Terminate(fmi3Instance i) { return STATUS[dy_fmu_terminate(fmu_of
 
 fmi3Status fmi3Reset(fmi3Instance i) { return STATUS[dy_fmu_restart(fmu_of(i))]; }
 
+/* The event indicators' value references follow the layout's last
+ * (compiler/targets/fmu/description.py). */
+static unsigned int first_indicator(const dy_fmu *f)
+{
+    const dy_model *m = f->m;
+    return m->n_variables > 0 ? m->variables[m->n_variables - 1].value_reference + 1 : 1;
+}
+
+static int is_indicator(const dy_fmu *f, fmi3ValueReference vr)
+{
+    return vr >= first_indicator(f) && vr - first_indicator(f) < (unsigned)f->m->n_events;
+}
+
+static double indicator(dy_fmu *f, fmi3ValueReference vr)
+{
+    double *g = f->g; /* the instance's indicator buffer, refilled here */
+    dy_fmu_indicators(f, g);
+    return g[vr - first_indicator(f)];
+}
+
 fmi3Status fmi3GetFloat64(fmi3Instance i, const fmi3ValueReference vr[], size_t nvr,
                           fmi3Float64 values[], size_t nValues)
 {
@@ -158,6 +183,8 @@ fmi3Status fmi3GetFloat64(fmi3Instance i, const fmi3ValueReference vr[], size_t 
     for (k = 0; k < nvr; ++k) {
         if (vr[k] == 0) /* time */
             values[k] = f->t;
+        else if (is_indicator(f, vr[k]))
+            values[k] = indicator(f, vr[k]);
         else if (dy_fmu_get(f, vr[k], &values[k]) != DY_FMU_OK)
             return fmi3Error;
     }
@@ -397,7 +424,7 @@ fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance i, size_t *n)
 {
     if (i == NULL)
         return fmi3Error;
-    *n = (size_t)fmu_of(i)->m->n_events; /* 0: a model with events is refused */
+    *n = (size_t)fmu_of(i)->m->n_events;
     return fmi3OK;
 }
 
@@ -432,7 +459,8 @@ fmi3Status fmi3DoStep(fmi3Instance i, fmi3Float64 currentCommunicationPoint,
         return fmi3Error;
     *eventHandlingNeeded = fmi3False;
     *terminateSimulation = terminated ? fmi3True : fmi3False;
-    *earlyReturn = terminated ? fmi3True : fmi3False; /* ended early, at the stop event */
+    /* ended early, at the stop event (else terminateSimulation alone says so) */
+    *earlyReturn = terminated && ((instance *)i)->early_return_allowed ? fmi3True : fmi3False;
     *lastSuccessfulTime = fmu_of(i)->t;
     return fmi3OK;
 }

@@ -102,6 +102,13 @@ static void compute_start(dy_fmu *f)
     invalidate(f);
 }
 
+static void free_switches(dy_fmu *f)
+{
+    if (f->has_switches)
+        dy_events_free(&f->switches);
+    f->has_switches = 0;
+}
+
 void dy_fmu_reset(dy_fmu *f)
 {
     const dy_model *m = f->m;
@@ -116,6 +123,7 @@ void dy_fmu_reset(dy_fmu *f)
     f->phase = DY_FMU_INSTANTIATED;
     f->terminated = 0;
     dy_fmu_solver_free(f);
+    free_switches(f);
     compute_start(f);
 }
 
@@ -141,16 +149,11 @@ void dy_fmu_free(dy_fmu *f)
     if (f == NULL)
         return;
     dy_fmu_solver_free(f);
+    free_switches(f);
     free(f->x);
     free(f->holds);
     free(f->solved);
     free(f);
-}
-
-static int condition_holds(const dy_model *m, int k, double g)
-{
-    double v = m->event_direction[k] * g;
-    return m->event_inclusive[k] ? v >= 0.0 : v > 0.0;
 }
 
 /* Where event k's condition stands: holding, clearly not (beyond the
@@ -163,7 +166,7 @@ static standing stands(dy_fmu *f, int k, double g)
     double v = m->event_direction[k] * g;
     if (fabs(g) > f->g_scale[k])
         f->g_scale[k] = fabs(g);
-    if (condition_holds(m, k, g))
+    if (dy_events_holds(m, k, g))
         return HOLDING;
     return v >= -EVENT_HYSTERESIS * f->g_scale[k] ? NEAR : NOT_HOLDING;
 }
@@ -198,12 +201,30 @@ void dy_fmu_bind_loops(dy_fmu *f)
     loops->solved = f->solved;
 }
 
+/* Every switch on the branch of its indicator at f->t, as the simulation's
+ * (dy_events_settle: on the surface, the side the state moves into). */
+static dy_fmu_status settle_switches(dy_fmu *f)
+{
+    if (f->m->event_switch == NULL)
+        return DY_FMU_OK;
+    if (!f->has_switches) {
+        if (dy_events_create(&f->switches, f->m, NULL, NULL, f->x, f->p, f->d, NULL) != 0)
+            return dy_fmu_error(f, "%s: out of memory", f->m->name);
+        f->has_switches = 1;
+    }
+    dy_events_settle(&f->switches, f->t, f->x, f->p, f->d);
+    invalidate(f);
+    return DY_FMU_OK;
+}
+
 dy_fmu_status dy_fmu_initialize(dy_fmu *f)
 {
     const dy_model *m = f->m;
     int k;
     dy_fmu_bind_loops(f); /* at the experiment's tolerance */
     compute_start(f);
+    if (settle_switches(f) != DY_FMU_OK)
+        return DY_FMU_ERROR;
     if (m->base_period > 0.0)
         f->tick = (long)floor(f->t / m->base_period) + 1;
     if (m->n_events == 0)
@@ -393,6 +414,7 @@ static void first_round(dy_fmu *f, const int *roots)
     if (sample_due(f)) {
         m->discrete_update(f->t, f->x, f->p, f->d, f->tick);
         ++f->tick;
+        settle_switches(f); /* created at initialisation: cannot fail here */
     }
 }
 

@@ -14,6 +14,7 @@
 
 #include <stddef.h>
 
+#include "dy_events.h"
 #include "dy_model.h"
 
 /* the status of every call, ordered as FMI's: ok < warning < discard < error */
@@ -60,6 +61,9 @@ typedef struct {
     long tick;                  /* the next sample is at tick * base_period */
     double rtol;                /* the integrator's tolerance (setup experiment) */
     int inputs_changed;         /* since the last co-simulation step */
+    dy_events switches;         /* the run's event logic (dy_events.h): switches
+                                 * settled at the start and after each sample */
+    int has_switches;           /* switches was created (dy_fmu_initialize) */
     dy_fmu_solver *solver;      /* co-simulation only; NULL before the first step */
     dy_fmu_phase phase;
     int co_simulation;

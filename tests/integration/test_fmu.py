@@ -62,8 +62,8 @@ def _on_grid(times: np.ndarray, grid: np.ndarray) -> np.ndarray:
 
 FMI_3 = [EXAMPLES / "hydraulic" / "p_polynomial.yaml", EXAMPLES / "maglev" / "beam_levitation.yaml",
          EXAMPLES / "maglev" / "beam_n3_3khz.yaml"]
-"""FMI 3.0 on the models without events (its FMUs refuse them); the vehicle left out for
-time, its FMI 2.0 run covers the same C."""
+"""FMI 3.0 (the events' models below); the vehicle left out for time, its FMI 2.0 run
+covers the same C."""
 CASES = [(model, 2) for model in COMPARED] + [(model, 3) for model in FMI_3]
 
 
@@ -106,9 +106,10 @@ def _ball(t: np.ndarray, g=9.81, e=0.8, h0=1.0) -> tuple[np.ndarray, list[float]
     return h, impacts
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("kind", KINDS)
-def test_bouncing_ball_events(kind, fmu_of):
-    fmu = fmu_of(EXAMPLES / "events" / "bouncing_ball.yaml")
+def test_bouncing_ball_events(kind, fmi, fmu_of):
+    fmu = fmu_of(EXAMPLES / "events" / "bouncing_ball.yaml", fmi)
     assert validate_fmu(str(fmu)) == []
     result = simulate_fmu(str(fmu), fmi_type=kind, output=["h", "v", "bounces"],
                           output_interval=0.01, relative_tolerance=1e-8)
@@ -117,9 +118,11 @@ def test_bouncing_ball_events(kind, fmu_of):
     assert result["bounces"][-1] == sum(1 for t in impacts if t <= 3.0)
 
 
-def test_thermostat_stops_at_its_time_event_in_both_kinds(fmu_of):
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_thermostat_stops_at_its_time_event_in_both_kinds(fmi, fmu_of):
     model = EXAMPLES / "events" / "thermostat.yaml"
-    fmu = fmu_of(model)
+    fmu = fmu_of(model, fmi)
+    assert validate_fmu(str(fmu)) == []
     # at the declared rtol 1e-8 dynco's run is 8e-4 K from its converged one; compared
     # converged, both sides at tight tolerances
     reference = simulate(model, rtol=1e-12, atol=1e-10)

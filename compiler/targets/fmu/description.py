@@ -122,13 +122,34 @@ def fmi3_description(model: DerivedModel, stem: str, kinds: tuple[str, ...]
             unit=s.variable.unit, start=None if s.start is None else repr(s.start)))
         if s.variable.slot.kind == DERIVATIVE:
             element.set("derivative", references[states[s.variable.slot.index]])
+    indicators = _event_indicators(model, variables)
+    for name, reference, label in indicators:
+        ET.SubElement(listed, "Float64", name=name, valueReference=str(reference),
+                      description=label, causality="local", variability="continuous",
+                      initial="calculated")
     structure = ET.SubElement(root, "ModelStructure")
     for tag, chosen in (("Output", _outputs(variables)),
                         ("ContinuousStateDerivative", _derivatives(variables)),
                         ("InitialUnknown", _initial_unknowns(variables))):
         for s in chosen:
             ET.SubElement(structure, tag, valueReference=references[s.name])
+    for _, reference, _ in indicators:
+        ET.SubElement(structure, "EventIndicator", valueReference=str(reference))
     return _with_guid(root)
+
+
+EVENT_INDICATOR = "_event_indicator[{}]"
+"""FMI 3's name of the k-th (from 1) event indicator, a variable of its own."""
+
+
+def _event_indicators(model: DerivedModel, variables: list[Scalar]
+                      ) -> list[tuple[str, int, str]]:
+    """FMI 3's event indicators as variables: (name, value reference, the clause), under
+    the references after the layout's last, as dy_fmu.c reads them."""
+    first = max((s.variable.reference for s in variables), default=0) + 1
+    events = model.events.events if model.events is not None else []
+    return [(EVENT_INDICATOR.format(k + 1), first + k, event.label)
+            for k, event in enumerate(events)]
 
 
 def _common_sections(root: ET.Element, variables: list[Scalar], model: DerivedModel) -> None:

@@ -42,7 +42,7 @@ class FmuCode:
 
 def fmu_target(options: FmuOptions) -> Callable[[DerivedModel], FmuCode]:
     def target(model: DerivedModel) -> FmuCode:
-        _refuse_unsupported(model, options)
+        _refuse_unsupported(model)
         code = generate(model)
         runtime = (FMI_FUNCTIONS[options.fmi],) + FMU_RUNTIME + FMU_HEADERS + RUNTIME_HEADERS
         guid_file = f"{code.stem}_fmi.c"
@@ -56,12 +56,7 @@ def fmu_target(options: FmuOptions) -> Callable[[DerivedModel], FmuCode]:
     return target
 
 
-def _refuse_unsupported(model: DerivedModel, options: FmuOptions) -> None:
-    if options.fmi == 3 and model.events is not None:
-        raise DyncoError(f"{model.name} has events, which dynco's FMI 3.0 FMUs do not "
-                         "export: FMI 3 lists event indicators as variables with value "
-                         "references, and the storage layout gives them none",
-                         model.events.events[0].loc, "build an FMI 2.0 FMU: --fmi 2")
+def _refuse_unsupported(model: DerivedModel) -> None:
     if model.implicit is not None:
         raise DyncoError(f"{model.name} is a DAE solved by IDA (algebraic constraints kept "
                          "implicit), which dynco's FMUs do not export: their Model Exchange "

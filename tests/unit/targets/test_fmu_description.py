@@ -87,11 +87,16 @@ def test_fmi3_lists_the_same_references_and_time_under_0():
     assert "dy_fmi3.c" in products.code.runtime and "dy_fmi2.c" not in products.code.runtime
 
 
-def test_fmi3_refuses_events_located(tmp_path, capsys):
-    model = EXAMPLES / "events" / "bouncing_ball.yaml"
-    out = tmp_path / "out"
-    status = main(["build", str(model), "--target", "fmu", "--fmi", "3", "-o", str(out)])
-    err = capsys.readouterr().err
-    assert status == 2
-    assert re.search(rf"^{re.escape(str(model))}:20:\d+: error: .*has events", err, re.M), err
-    assert not out.exists()
+def test_fmi3_lists_event_indicators_after_the_layouts_references():
+    path = EXAMPLES / "events" / "bouncing_ball.yaml"
+    products = run(path, target=fmu_target(FmuOptions(fmi=3)))
+    root = ET.fromstring(products.code.description)
+    references = products.derived.layout.value_references
+    events = products.derived.events.events
+    indicators = root.findall("ModelStructure/EventIndicator")
+    assert [int(e.get("valueReference")) for e in indicators] == [
+        max(references.values()) + 1 + k for k in range(len(events))]
+    for k, event in enumerate(events):
+        variable = root.find(f"ModelVariables/Float64[@name='_event_indicator[{k + 1}]']")
+        assert variable.get("valueReference") == indicators[k].get("valueReference")
+        assert variable.get("description") == event.label
