@@ -12,6 +12,7 @@ from dynco.dsl.names import check_identifier
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
 from dynco.features.multibody.constraint_checks import check_constraints
+from dynco.features.multibody.quaternions import check_quaternions
 
 MemberKind = Callable[[ir.ModelIR, str], "str | None"]
 
@@ -35,6 +36,7 @@ class _Checker:
         self.frame_tree()
         self.speeds()
         self.geometry()
+        check_quaternions(self.system)
         self.bodies()
         self.forces()
         self.measures()
@@ -110,12 +112,14 @@ class _Checker:
             defined.add(key)
 
     def geometry(self) -> None:
-        """Frame geometry may depend on coordinates, parameters and time only."""
-        allowed = set(self.system.coordinates) | set(self.model.parameters)
+        """Frame geometry may depend on coordinates, parameters, inputs, variables and time
+        (the rates of inputs and variables: features/multibody/geometry_rates.py)."""
+        allowed = set(self.system.coordinates) | set(self.model.parameters) | set(
+            self.model.inputs) | set(self.model.variables)
         for name, frame in self.system.frames.items():
             exprs = [r.angle for r in frame.rotations] + list(frame.translation)
             self.restricted(exprs, allowed, frame.loc, f"the geometry of frame {name}",
-                            "coordinates, parameters and time")
+                            "coordinates, parameters, inputs, variables and time")
             for step in frame.rotations:
                 if step.direction is None:
                     continue
