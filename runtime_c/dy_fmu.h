@@ -7,7 +7,8 @@
  * to hold, a timed one at its instant, the sampled states at each tick.
  *
  * Co-simulation (dy_fmu_step) integrates on the simulation's CVODE stepper
- * (dy_ode.h).
+ * (dy_ode.h, dy_fmu_cvode.c), or with `--method` on the embedded fixed-step
+ * loop (the generated <stem>_fmu_step.c, compiler/targets/fmu/fixed_step.py).
  */
 #ifndef DY_FMU_H
 #define DY_FMU_H

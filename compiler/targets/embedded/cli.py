@@ -23,17 +23,22 @@ def add_embedded_arguments(build: argparse.ArgumentParser) -> None:
                        help="fail when the step is unstable at the start point")
 
 
-def build_embedded_command(args, progress) -> int:
-    from dynco.compiler.targets.embedded.build import build_embedded
+def given_options(args) -> dict:
+    """The embedded loop's options given on the command line (None: not given)."""
     from dynco.dsl.expr import evaluate_constant
     from dynco.dsl.source import SourceLoc
     dt = evaluate_constant(args.dt, SourceLoc("--dt")) if args.dt is not None else None
     implicit = [n.strip() for n in args.implicit.split(",") if n.strip()] \
         if args.implicit is not None else None
+    return dict(method=args.method, dt=dt, real=args.real,
+                newton_iterations=args.newton_iterations, implicit=implicit)
+
+
+def build_embedded_command(args, progress) -> int:
+    from dynco.compiler.targets.embedded.build import build_embedded
     out_dir = args.output_dir or Path("build") / f"{Path(args.model).stem}_embedded"
-    result = build_embedded(args.model, out_dir, progress, method=args.method, dt=dt,
-                            real=args.real, newton_iterations=args.newton_iterations,
-                            implicit=implicit, strict=args.strict)
+    result = build_embedded(args.model, out_dir, progress, strict=args.strict,
+                            **given_options(args))
     progress(f"wrote {', '.join(sorted(result.code.files))}, {result.code.stem}_cost.txt")
     print(result.out_dir)
     return 0

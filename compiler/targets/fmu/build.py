@@ -6,12 +6,14 @@ import importlib.util
 import io
 import os
 import zipfile
+from dataclasses import replace
 from pathlib import Path
 from typing import Callable
 
 from dynco.compiler.build import build_shared_library, runtime_dir
 from dynco.compiler.output_dir import check_writable, publish
 from dynco.compiler.pipeline import read, run
+from dynco.compiler.targets.embedded.build import resolve_options
 from dynco.compiler.targets.fmu.target import FmuCode, FmuOptions, fmu_target
 from dynco.dsl.source import DyncoError, SourceLoc
 
@@ -39,11 +41,16 @@ def fmi_headers(version: int) -> Path:
                      "or set DYNCO_FMI_HEADERS to a folder holding them")
 
 
-def build_fmu(model, out_dir: Path, progress: Progress, options: FmuOptions) -> Path:
-    """Writes <stem>.fmu into out_dir (new, empty or dynco's own); returns its path."""
+def build_fmu(model, out_dir: Path, progress: Progress, options: FmuOptions,
+              embedded: dict | None = None) -> Path:
+    """Writes <stem>.fmu into out_dir (new, empty or dynco's own); returns its path.
+    `embedded`: Co-Simulation on the embedded loop, with these of its options given (None:
+    the model's `embedded:` section's or the defaults)."""
     check_writable(out_dir)
     headers = fmi_headers(options.fmi)
     model_ir = read(model)
+    if embedded is not None:
+        options = replace(options, embedded=resolve_options(model_ir, **embedded))
     progress(f"deriving {model_ir.name}")
     code = run(model_ir, target=fmu_target(options)).code
     progress(f"compiling {code.stem}.so")

@@ -6,23 +6,28 @@ from typing import Callable
 
 from dynco.compiler.build import RUNTIME_HEADERS
 from dynco.compiler.ir.code import DerivedModel
+from dynco.compiler.targets.embedded.codegen import RUNTIME_HEADERS as EMBEDDED_HEADERS, \
+    EmbeddedOptions, generate_embedded
 from dynco.compiler.targets.fmu.description import CS, ME, fmi2_description, \
     fmi3_description
+from dynco.compiler.targets.fmu.fixed_step import fixed_step_file
 from dynco.compiler.targets.simulation import generate
 from dynco.dsl.source import DyncoError
 
-FMU_RUNTIME = ("dy_fmu.c", "dy_fmu_state.c", "dy_fmu_directional.c", "dy_fmu_cvode.c",
-               "dy_cvode.c", "dy_stepper.c", "dy_events.c", "dy_sundials.c", "dy_driver.c",
-               "dy_csv.c")
+FMU_RUNTIME = ("dy_fmu.c", "dy_fmu_state.c", "dy_fmu_directional.c", "dy_cvode.c",
+               "dy_stepper.c", "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
 FMI_FUNCTIONS = {2: "dy_fmi2.c", 3: "dy_fmi3.c"}
 FMU_HEADERS = ("dy_fmu.h",)
-"""What an FMU's library holds beyond the model's files and RUNTIME_HEADERS."""
+"""What an FMU's library holds beyond the model's files and RUNTIME_HEADERS, and its
+Co-Simulation's stepper: dy_fmu_cvode.c (CVODE), else the embedded loop's files."""
 
 
 @dataclass(frozen=True)
 class FmuOptions:
     fmi: int = 2
     kinds: tuple[str, ...] = (ME, CS)
+    embedded: EmbeddedOptions | None = None
+    """Co-Simulation on the embedded fixed-step loop (kinds CS alone); None: CVODE."""
 
 
 @dataclass
@@ -44,14 +49,17 @@ def fmu_target(options: FmuOptions) -> Callable[[DerivedModel], FmuCode]:
     def target(model: DerivedModel) -> FmuCode:
         _refuse_unsupported(model)
         code = generate(model)
-        runtime = (FMI_FUNCTIONS[options.fmi],) + FMU_RUNTIME + FMU_HEADERS + RUNTIME_HEADERS
+        stepper = _fixed_step_files(model, options.embedded) if options.embedded else {}
+        solver = ("dy_fmu_cvode.c",) if options.embedded is None else ()
+        runtime = (FMI_FUNCTIONS[options.fmi],) + solver + FMU_RUNTIME + FMU_HEADERS + \
+            tuple(dict.fromkeys(RUNTIME_HEADERS + (EMBEDDED_HEADERS if stepper else ())))
         guid_file = f"{code.stem}_fmi.c"
         if options.fmi == 2:
             description, guid = fmi2_description(model, code.stem, options.kinds,
-                                                 [*code.files, guid_file, *runtime])
+                                                 [*code.files, *stepper, guid_file, *runtime])
         else:
             description, guid = fmi3_description(model, code.stem, options.kinds)
-        files = {**code.files, guid_file: _guid_file(model.name, guid)}
+        files = {**code.files, **stepper, guid_file: _guid_file(model.name, guid)}
         return FmuCode(code.stem, files, runtime, description)
     return target
 
@@ -63,6 +71,15 @@ def _refuse_unsupported(model: DerivedModel) -> None:
                          "and Co-Simulation interfaces give an ODE's derivatives",
                          model.loc, "simulate it with `dynco simulate`, or write the "
                          "constraints so that structure analysis solves them explicitly")
+
+
+def _fixed_step_files(model: DerivedModel, options: EmbeddedOptions) -> dict[str, str]:
+    """The embedded loop's `<stem>.h` and `<stem>.c`, and the steps of the FMU on it."""
+    embedded = generate_embedded(model, model.column_names[:model.n_outputs], options)
+    files = {name: text for name, text in embedded.files.items()
+             if name in (f"{embedded.stem}.h", f"{embedded.stem}.c")}
+    name, text = fixed_step_file(model, embedded, options.method, options.dt)
+    return {**files, name: text}
 
 
 def _guid_file(name: str, guid: str) -> str:
