@@ -256,12 +256,33 @@ static double accurate_step(const ode_run *r, int order, double rate)
     return pow(r->o->rtol, 1.0 / (order + 1)) / rate;
 }
 
+/* The order of the table dy_arkode_create sets for o, and the stability limit
+ * of its steps: the largest |h lambda| on the negative real axis it takes.
+ * Stability limits measured where the steps are held by stability, on ROBER
+ * (benchmarks/README.md): Dormand-Prince 5(4) 3.2, Verner 8(7) 5.9, Fehlberg
+ * 7(8) 0.4 (its error estimate rejects steps long before it turns unstable);
+ * the other orders' tables about 2. */
+static int erk_order_of(const dy_options *o, double *stability_limit)
+{
+    int order = o->erk_order;
+#ifdef DY_HAVE_VERNER
+    if (order == 0 || order == 8) {
+        *stability_limit = 5.9;
+        return 8;
+    }
+#endif
+    if (order == 0)
+        order = 5;
+    *stability_limit = order == 5 ? 3.2 : order == 8 ? 0.4 : 2.0;
+    return order;
+}
+
 /* auto's non-stiff method for the tolerance (ERK at tight ones, Adams at
  * loose ones), with its order and stability limit. */
 static int non_stiff_method(const ode_run *r, int *order, double *limit)
 {
     double erk_limit;
-    int erk_order = dy_arkode_order(r->o, &erk_limit);
+    int erk_order = erk_order_of(r->o, &erk_limit);
     if (r->o->rtol <= (erk_order >= 8 ? AUTO_ERK_RTOL_ORDER_8 : AUTO_ERK_RTOL)) {
         *order = erk_order;
         *limit = erk_limit;

@@ -30,6 +30,11 @@
 /* CV_NORMAL and ARK_NORMAL: to the output time, interpolated */
 #define DY_NORMAL 1
 
+/* SUNDIALS has Verner's 8(7) pair, dy_arkode.c's default table (6.7 and later) */
+#if SUNDIALS_VERSION_MAJOR > 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR >= 7)
+#define DY_HAVE_VERNER 1
+#endif
+
 typedef struct dy_stepper dy_stepper;
 typedef int (*dy_root_fn)(sunrealtype t, N_Vector x, sunrealtype *g, void *user);
 
@@ -90,9 +95,6 @@ int dy_cvode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                     int method, dy_callbacks *rs, double t0, const double *x0);
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                      dy_callbacks *rs, double t0, const double *x0);
-/* The order of the table dy_arkode_create sets for o, and the stability limit
- * of its steps: the largest |h lambda| on the negative real axis it takes. */
-int dy_arkode_order(const dy_options *o, double *stability_limit);
 /* IDA BDF for a DAE (m->residual), its unknowns made consistent at t0. */
 int dy_ida_create(dy_stepper *s, const dy_model *m, const dy_options *o, int method,
                   dy_callbacks *rs, double t0, const double *x0);
