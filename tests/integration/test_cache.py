@@ -100,3 +100,18 @@ def test_the_cache_entry_holds_the_name_and_units(write_model):
     simulate(path, output=path.with_suffix(".csv"))
     name, units = cache.recorded_signals(path, cache.SIMULATION)
     assert name == "Loop" and units["y"] == "m" and units["ctrl.u"] == "m"
+
+
+def test_a_cache_hit_imports_no_build_only_modules(write_model):
+    """A hit neither compiles nor writes a scratch folder: tempfile, shutil (with its
+    compression modules) and concurrent.futures stay unimported, as sympy does."""
+    import subprocess
+    import sys
+    path = write_model(LOOP)
+    heavy = ("tempfile", "shutil", "concurrent.futures", "sympy")
+    code = ("import sys; from dynco.compiler.api import build_model; "
+            f"build_model({str(path)!r}); print([m for m in {heavy!r} if m in sys.modules])")
+    runs = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            for _ in range(2)]
+    assert [r.returncode for r in runs] == [0, 0], runs[-1].stderr
+    assert runs[-1].stdout.strip() == "[]"
