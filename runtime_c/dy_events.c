@@ -26,20 +26,47 @@ void dy_events_free(dy_events *ev)
 }
 
 /* The indicators a moment (SLIDING_LOOKAHEAD) after t, an Euler step on the
- * branches chosen now, in ev->g_ahead. */
+ * branches chosen now, in ev->g_ahead; a DAE's algebraic unknowns consistent
+ * with the differential states there (the driver's derivative hook), not
+ * held at their values at t. */
 static void look_ahead(dy_events *ev, double t, const double *x, const double *p,
                        const double *d)
 {
     const dy_model *m = ev->m;
     double h = SLIDING_LOOKAHEAD * (fabs(t) > 1.0 ? fabs(t) : 1.0);
     int i;
+    memcpy(ev->x_ahead, x, (size_t)m->n_states * sizeof *x);
     if (ev->hooks.derivative != NULL)
-        ev->hooks.derivative(ev->hooks.user, t, x, d, ev->xdot);
+        ev->hooks.derivative(ev->hooks.user, t, ev->x_ahead, d, ev->xdot);
     else
         dy_call_model(m->rhs_d, m->rhs, t, x, p, d, ev->xdot);
     for (i = 0; i < m->n_states; ++i)
-        ev->x_ahead[i] = x[i] + h * ev->xdot[i];
+        ev->x_ahead[i] += h * ev->xdot[i];
+    if (ev->hooks.derivative != NULL) /* the algebraic unknowns at t + h */
+        ev->hooks.derivative(ev->hooks.user, t + h, ev->x_ahead, d, ev->xdot);
     m->event_indicators(t + h, ev->x_ahead, p, d, ev->g_ahead);
+}
+
+/* Whether event k rises through the upper edge of a switch's hysteresis band
+ * (its indicator g - eps) and the next falls through the lower (g + eps), as
+ * compiler/phases/derive/switching.py generates them, and g lies inside. */
+static int inside_band(const dy_model *m, int k, const double *g)
+{
+    return m->event_switch[k] && !m->event_timed[k] && m->event_direction[k] > 0 &&
+           k + 1 < m->n_events && m->event_switch[k + 1] && !m->event_timed[k + 1] &&
+           m->event_direction[k + 1] < 0 && !condition_holds(m, k, g[k]) &&
+           !condition_holds(m, k + 1, g[k + 1]);
+}
+
+/* At the start, a switch inside its band takes the branch of its relation at
+ * the initial point, as a Modelica tool initialises: g > 0, or g >= 0 for
+ * `>=` and `<=` (then the rising event is inclusive); g is the mean of the two
+ * events' indicators. Where the dynamics on that branch move g across the
+ * band, root finding switches it right after the start. */
+static int relation_at_start(const dy_model *m, int k, const double *g)
+{
+    double mid = 0.5 * (g[k] + g[k + 1]);
+    return m->event_inclusive[k] ? mid >= 0.0 : mid > 0.0;
 }
 
 /* After actions at t: the driver's reinitialise (a DAE's algebraic unknowns
@@ -52,23 +79,31 @@ static int reinitialise(dy_events *ev, double t, double *x, const double *d)
     return -1;
 }
 
-/* At the start, and after a sample moved the discrete states, every switch
- * takes the branch of its indicator's sign (on the surface itself: the sign a
- * moment later, where the state moves into), in rounds until no flag changes
- * (a switch inside another settles first). */
-int dy_events_settle(dy_events *ev, double t, double *x, const double *p, double *d)
+/* After a sample moved the discrete states (and at the start: start set),
+ * every switch takes the branch of its indicator's sign (on the surface
+ * itself: the sign a moment later, where the state moves into; at the start
+ * inside the hysteresis band: relation_at_start), in rounds until no flag
+ * changes (a switch inside another settles first). A DAE's unknowns are made
+ * consistent with the sample's discrete states first, so that indicators on
+ * algebraic unknowns read their new values. */
+static int settle(dy_events *ev, double t, double *x, const double *p, double *d,
+                  int start)
 {
     const dy_model *m = ev->m;
     int k, round, changed = 1;
     if (m->event_switch == NULL)
         return 0;
+    if (!start && reinitialise(ev, t, x, d) != 0)
+        return DY_EXIT_SIMULATION;
     for (round = 0; changed && round < MAX_EVENT_ITERATIONS; ++round) {
         changed = 0;
         m->event_indicators(t, x, p, d, ev->g);
         look_ahead(ev, t, x, p, d);
         for (k = 0; k < m->n_events; ++k) {
             double g = ev->g[k] != 0.0 ? ev->g[k] : ev->g_ahead[k];
-            if (!m->event_switch[k] || !condition_holds(m, k, g))
+            int holds = start && inside_band(m, k, ev->g) ? relation_at_start(m, k, ev->g)
+                                                          : condition_holds(m, k, g);
+            if (!m->event_switch[k] || !holds)
                 continue;
             memcpy(ev->pre_d, d, (size_t)m->n_discrete * sizeof *d);
             m->event_action(k, t, x, p, d, x, ev->pre_d);
@@ -78,6 +113,11 @@ int dy_events_settle(dy_events *ev, double t, double *x, const double *p, double
             return DY_EXIT_SIMULATION;
     }
     return 0;
+}
+
+int dy_events_settle(dy_events *ev, double t, double *x, const double *p, double *d)
+{
+    return settle(ev, t, x, p, d, 0);
 }
 
 /* The conditions that hold at the start do not fire: an event fires when its
@@ -112,7 +152,7 @@ int dy_events_create(dy_events *ev, const dy_model *m, const dy_options *o,
     ev->fired_now = ev->fired + ne;
     if (ne > 0) {
         size_t k;
-        if (dy_events_settle(ev, 0.0, x, p, d) != 0)
+        if (settle(ev, 0.0, x, p, d, 1) != 0)
             return DY_EXIT_SIMULATION;
         m->event_indicators(0.0, x, p, d, ev->g);
         for (k = 0; k < ne; ++k)

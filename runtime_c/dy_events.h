@@ -13,9 +13,10 @@
  * look-ahead, and (a DAE) the unknowns made consistent after actions changed
  * x or d. */
 typedef struct {
-    /* xdot[n_states] at (t, x, d); NULL: the model's rhs */
-    int (*derivative)(void *user, double t, const double *x, const double *d,
-                      double *xdot);
+    /* xdot[n_states] at (t, x, d); a DAE's first makes the algebraic unknowns
+     * of x (a copy, not the integrator's) consistent with its differential
+     * states, and gives their xdot 0. NULL: the model's rhs */
+    int (*derivative)(void *user, double t, double *x, const double *d, double *xdot);
     /* after actions at t: x made consistent with the new x and d (IDA's
      * algebraic unknowns); 0, or nonzero reported by it. NULL: nothing to do */
     int (*reinitialise)(void *user, double t, double *x, const double *d);

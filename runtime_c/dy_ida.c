@@ -27,8 +27,10 @@
 typedef struct {
     dy_callbacks *rs;
     N_Vector xp, id;     /* x', and 1 differential / 0 algebraic */
+    N_Vector x_ahead, xp_ahead; /* the events' look-ahead (derivative_hook) */
     dy_root_fn roots;    /* the events' indicators (dy_ode_attach_roots) */
     double ic_horizon;   /* IDACalcIC's first output time, this far ahead */
+    double restarted;    /* the time of the last restart (or the start) */
 } ida_data;
 
 static ida_data *data_of(void *mem)
@@ -93,25 +95,29 @@ static int ida_root_init(void *mem, int count, dy_root_fn g)
     return IDARootInit(mem, count, root_callback);
 }
 
-/* IDACalcIC at t: the algebraic unknowns and the derivatives from the
- * differential states in x (IDA's y'), x' the derivatives' first guess. */
-static int calc_ic(void *mem, double t, N_Vector x)
+/* IDA restarted at t from (x, xp), then IDACalcIC: the algebraic unknowns
+ * and the derivatives from the differential states in x, x' the derivatives'
+ * first guess; both made consistent in place. */
+static int consistent_at(void *mem, double t, N_Vector x, N_Vector xp)
 {
     ida_data *data = data_of(mem);
     double ahead = t + data->ic_horizon;
-    int flag = IDACalcIC(mem, IDA_YA_YDP_INIT, ahead);
+    int flag = IDAReInit(mem, t, x, xp);
+    if (flag != IDA_SUCCESS)
+        return flag;
+    flag = IDACalcIC(mem, IDA_YA_YDP_INIT, ahead);
     if (flag < 0) {
         /* The line search refuses a full Newton step that raises the residual on
          * its way to convergence (a dummy derivative guessed 0 in a quadratic
          * term): once more from the same values, with plain Newton. */
         data->rs->message[0] = '\0';
-        if (IDAReInit(mem, t, x, data->xp) == IDA_SUCCESS &&
+        if (IDAReInit(mem, t, x, xp) == IDA_SUCCESS &&
             IDASetLineSearchOffIC(mem, SUNTRUE) == IDA_SUCCESS)
             flag = IDACalcIC(mem, IDA_YA_YDP_INIT, ahead);
         IDASetLineSearchOffIC(mem, SUNFALSE);
     }
     if (flag >= 0)
-        IDAGetConsistentIC(mem, x, data->xp);
+        IDAGetConsistentIC(mem, x, xp);
     return flag;
 }
 
@@ -120,8 +126,9 @@ static int calc_ic(void *mem, double t, N_Vector x)
  * after an event). */
 static int ida_reset(void *mem, sunrealtype t, N_Vector x)
 {
-    int flag = IDAReInit(mem, t, x, data_of(mem)->xp);
-    return flag == IDA_SUCCESS ? calc_ic(mem, t, x) : flag;
+    ida_data *data = data_of(mem);
+    data->restarted = t;
+    return consistent_at(mem, t, x, data->xp);
 }
 
 /* ---- failure report -------------------------------------------------- */
@@ -165,19 +172,32 @@ static void report(const dy_stepper *s, int flag, double t, const char *what)
 
 /* ---- the events' hooks ----------------------------------------------- */
 
-/* The derivatives for the sliding look-ahead: IDA's x', the algebraic
- * unknowns held. */
-static int derivative_hook(void *user, double t, const double *x, const double *d,
-                           double *xdot)
+/* The look-ahead's derivatives at (t, x): x's algebraic unknowns made
+ * consistent with its differential states (IDACalcIC on a copy), x' of the
+ * differential ones. The events look ahead only where IDA has just
+ * restarted (the start, a sample, the rounds of an event): it restarts there
+ * again, from its own consistent values. */
+static int derivative_hook(void *user, double t, double *x, const double *d, double *xdot)
 {
-    const dy_stepper *s = user;
-    const dy_model *m = data_of(s->mem)->rs->m;
-    const N_Vector xp = data_of(s->mem)->xp;
-    int i;
-    (void)t; (void)x; (void)d;
-    for (i = 0; i < m->n_states; ++i)
-        xdot[i] = i < m->n_differential ? NV_Ith_S(xp, i) : 0.0;
-    return 0;
+    dy_stepper *s = user;
+    ida_data *data = s->data;
+    int i, n = data->rs->m->n_states, n_differential = data->rs->m->n_differential;
+    int flag;
+    N_Vector rates;
+    const double *xp;
+    (void)d; /* the run's, which the residual reads */
+    memcpy(NV_DATA_S(data->x_ahead), x, (size_t)n * sizeof *x);
+    N_VScale(1.0, data->xp, data->xp_ahead);
+    flag = consistent_at(s->mem, t, data->x_ahead, data->xp_ahead);
+    if (flag >= 0)
+        memcpy(x, NV_DATA_S(data->x_ahead), (size_t)n * sizeof *x);
+    /* without consistent values: IDA's x', the algebraic unknowns held */
+    rates = flag >= 0 ? data->xp_ahead : data->xp; /* NV_DATA_S is a macro */
+    xp = NV_DATA_S(rates);
+    for (i = 0; i < n; ++i)
+        xdot[i] = i < n_differential ? xp[i] : 0.0;
+    IDAReInit(s->mem, data->restarted, s->c.x, data->xp);
+    return flag >= 0 ? 0 : -1;
 }
 
 static int reinitialise_hook(void *user, double t, double *x, const double *d)
@@ -198,10 +218,11 @@ static void ida_free(dy_stepper *s)
     ida_data *data = s->data;
     IDAFree(&s->mem);
     if (data != NULL) {
-        if (data->xp)
-            N_VDestroy(data->xp);
-        if (data->id)
-            N_VDestroy(data->id);
+        N_Vector *vectors[] = {&data->xp, &data->id, &data->x_ahead, &data->xp_ahead};
+        size_t i;
+        for (i = 0; i < sizeof vectors / sizeof *vectors; ++i)
+            if (*vectors[i] != NULL)
+                N_VDestroy(*vectors[i]);
         free(data);
     }
     dy_sundials_free(&s->c);
@@ -246,7 +267,10 @@ static int create_vectors(dy_stepper *s, ida_data *data, const dy_model *m,
         return -1;
     data->xp = N_VClone(s->c.x);
     data->id = N_VClone(s->c.x);
-    if (data->xp == NULL || data->id == NULL)
+    data->x_ahead = N_VClone(s->c.x);
+    data->xp_ahead = N_VClone(s->c.x);
+    if (data->xp == NULL || data->id == NULL || data->x_ahead == NULL ||
+        data->xp_ahead == NULL)
         return -1;
     N_VConst(0.0, data->xp);
     for (i = 0; i < m->n_states; ++i)
@@ -284,7 +308,7 @@ static int create_ida(dy_stepper *s, ida_data *data, const dy_model *m,
 static int consistent_start(dy_stepper *s, const dy_model *m, const dy_options *o,
                             double t0, const double *x0)
 {
-    int i, flag = calc_ic(s->mem, t0, s->c.x);
+    int i, flag = ida_reset(s->mem, t0, s->c.x);
     if (flag < 0) {
         report(s, flag, t0, "no consistent initial values");
         return DY_EXIT_SIMULATION;

@@ -49,6 +49,9 @@ class Switching:
     indicators: list[sympy.Expr]
     """Per flag, the indicator g (reading the assigned symbols)."""
     labels: list[str]
+    inclusive: list[bool]
+    """Per flag, whether its relation holds on the surface (`>=`, `<=`): the branch it
+    takes there at the start, as a Modelica tool initialises (runtime_c/dy_events.c)."""
 
     @property
     def assignments(self) -> list[tuple[sympy.Symbol, sympy.Expr]]:
@@ -67,26 +70,29 @@ def frozen_switches(ode: OdeSystem) -> Switching | None:
     if not freezer.indicators:
         return None
     return Switching(replace(ode, blocks=blocks), [f.name for f in freezer.flags],
-                     freezer.indicators, freezer.labels)
+                     freezer.indicators, freezer.labels, freezer.inclusive)
 
 
 def switch_events(switching: Switching, values: dict[sympy.Symbol, sympy.Expr],
                   constant: set[sympy.Symbol], loc: SourceLoc, hysteresis: float
                   ) -> list[LocatedEvent]:
     """Per flag: an event setting it to 1 when its indicator rises through +hysteresis and
-    one setting it to 0 when it falls through -hysteresis (root-found); a surface rising in
+    one setting it to 0 when it falls through -hysteresis (root-found), in that order (the
+    driver reads the indicator at the start as their mean; the rising one inclusive for a
+    relation that holds on the surface); a surface rising in
     time has the one exact time event its slope allows. One falling in time keeps its
     root-found rising event: the flags start at 0 and the driver settles them by the
     events whose conditions hold at the start, so a flag whose indicator is positive then
     needs it (the slope keeps it from firing later)."""
     events = []
-    for flag, indicator, label in zip(switching.flags, switching.indicators, switching.labels):
+    for flag, indicator, label, inclusive in zip(switching.flags, switching.indicators,
+                                                 switching.labels, switching.inclusive):
         g = indicator.xreplace(values)
         timed = {d: crossing_time(g, d, constant) for d in (1, -1)}
         directions = [1] if timed[1] is not None else [1, -1]
         events += [LocatedEvent(indicator if timed[d] is not None
                                 else indicator - d * sympy.Float(hysteresis),
-                                d, False, timed[d],
+                                d, inclusive and d > 0 and timed[d] is None, timed[d],
                                 [(flag, sympy.Integer(1 if d > 0 else 0))], False, label, loc,
                                 switch=True)
                    for d in directions]
@@ -104,6 +110,7 @@ class _Freezer:
     flags: list[sympy.Symbol] = field(default_factory=list)
     indicators: list[sympy.Expr] = field(default_factory=list)
     labels: list[str] = field(default_factory=list)
+    inclusive: list[bool] = field(default_factory=list)
     target: str = ""
     where: SourceLoc | None = None
 
@@ -168,6 +175,7 @@ class _Freezer:
             text = text[:_LABEL_CHARS - 3] + "..."
         self.flags.append(flag)
         self.indicators.append(indicator)
+        self.inclusive.append(isinstance(switch, (GreaterThan, LessThan)))
         where = self.where or self.loc
         self.labels.append(f"switch {text} in {self.target} ({where.in_generated_code()})")
         return flag
