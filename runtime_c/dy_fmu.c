@@ -38,13 +38,21 @@ static int allocate(dy_fmu *f)
     const dy_model *m = f->m;
     size_t n = (size_t)m->n_states, ne = (size_t)m->n_events;
     size_t nd = (size_t)m->n_discrete, np = (size_t)(m->n_params + m->n_inputs);
-    /* one block of doubles and one of flags; +1 keeps every part non-empty */
-    double *r = calloc(3 * n + n * n + np + 2 * nd + (size_t)m->n_columns + 5 * ne + 1,
-                       sizeof *r);
-    unsigned char *b = calloc(2 * ne + n + nd + 1, 1);
-    if (r == NULL || b == NULL) {
+    size_t ng = (size_t)m->n_loop_guesses;
+    double *r;
+    unsigned char *b;
+    int *solved;
+    /* one block of doubles, one of flags and one of the loops' ints; +1 keeps every
+     * part non-empty */
+    f->n_reals = 3 * n + n * n + np + 2 * nd + (size_t)m->n_columns + 5 * ne + ng + 1;
+    f->n_flags = 2 * ne + n + nd + 1;
+    r = calloc(f->n_reals, sizeof *r);
+    b = calloc(f->n_flags, 1);
+    solved = calloc((size_t)m->n_loops + 1, sizeof *solved);
+    if (r == NULL || b == NULL || solved == NULL) {
         free(r);
         free(b);
+        free(solved);
         return -1;
     }
     f->x = r;
@@ -59,6 +67,8 @@ static int allocate(dy_fmu *f)
     f->times = f->g + ne;
     f->fired_time = f->times + ne;
     f->g_scale = f->fired_time + ne;
+    f->guess = f->g_scale + ne;
+    f->solved = solved;
     f->holds = b;
     f->fired = f->holds + ne;
     f->state_set = f->fired + ne;
@@ -92,11 +102,19 @@ static void compute_start(dy_fmu *f)
     invalidate(f);
 }
 
+static void free_switches(dy_fmu *f)
+{
+    if (f->has_switches)
+        dy_events_free(&f->switches);
+    f->has_switches = 0;
+}
+
 void dy_fmu_reset(dy_fmu *f)
 {
     const dy_model *m = f->m;
     memcpy(f->p, m->param_defaults, (size_t)(m->n_params + m->n_inputs) * sizeof *f->p);
     memset(f->state_set, 0, (size_t)(m->n_states + m->n_discrete));
+    memset(f->solved, 0, (size_t)m->n_loops * sizeof *f->solved);
     f->t = 0.0;
     f->round = 0;
     f->tick = 1;
@@ -105,6 +123,7 @@ void dy_fmu_reset(dy_fmu *f)
     f->phase = DY_FMU_INSTANTIATED;
     f->terminated = 0;
     dy_fmu_solver_free(f);
+    free_switches(f);
     compute_start(f);
 }
 
@@ -120,6 +139,7 @@ dy_fmu *dy_fmu_create(const dy_model *m, dy_fmu_logger log, void *log_env)
         free(f);
         return NULL;
     }
+    dy_fmu_bind_loops(f);
     dy_fmu_reset(f);
     return f;
 }
@@ -129,15 +149,11 @@ void dy_fmu_free(dy_fmu *f)
     if (f == NULL)
         return;
     dy_fmu_solver_free(f);
+    free_switches(f);
     free(f->x);
     free(f->holds);
+    free(f->solved);
     free(f);
-}
-
-static int condition_holds(const dy_model *m, int k, double g)
-{
-    double v = m->event_direction[k] * g;
-    return m->event_inclusive[k] ? v >= 0.0 : v > 0.0;
 }
 
 /* Where event k's condition stands: holding, clearly not (beyond the
@@ -150,7 +166,7 @@ static standing stands(dy_fmu *f, int k, double g)
     double v = m->event_direction[k] * g;
     if (fabs(g) > f->g_scale[k])
         f->g_scale[k] = fabs(g);
-    if (condition_holds(m, k, g))
+    if (dy_events_holds(m, k, g))
         return HOLDING;
     return v >= -EVENT_HYSTERESIS * f->g_scale[k] ? NEAR : NOT_HOLDING;
 }
@@ -174,15 +190,41 @@ static int sample_due(const dy_fmu *f)
     return base > 0.0 && (double)f->tick * base <= f->t + SAMPLE_COINCIDENCE * base;
 }
 
+void dy_fmu_bind_loops(dy_fmu *f)
+{
+    dy_loops *loops = f->m->loops;
+    if (loops == NULL)
+        return;
+    loops->rtol = NEWTON_FRACTION * f->rtol;
+    loops->atol = NEWTON_FRACTION * f->m->atol;
+    loops->guess = f->guess;
+    loops->solved = f->solved;
+}
+
+/* Every switch on the branch of its indicator at f->t, as the simulation's
+ * (dy_events_settle: on the surface, the side the state moves into). */
+static dy_fmu_status settle_switches(dy_fmu *f)
+{
+    if (f->m->event_switch == NULL)
+        return DY_FMU_OK;
+    if (!f->has_switches) {
+        if (dy_events_create(&f->switches, f->m, NULL, NULL, f->x, f->p, f->d, NULL) != 0)
+            return dy_fmu_error(f, "%s: out of memory", f->m->name);
+        f->has_switches = 1;
+    }
+    dy_events_settle(&f->switches, f->t, f->x, f->p, f->d);
+    invalidate(f);
+    return DY_FMU_OK;
+}
+
 dy_fmu_status dy_fmu_initialize(dy_fmu *f)
 {
     const dy_model *m = f->m;
     int k;
-    if (m->loops != NULL) {
-        m->loops->rtol = NEWTON_FRACTION * f->rtol;
-        m->loops->atol = NEWTON_FRACTION * m->atol;
-    }
+    dy_fmu_bind_loops(f); /* at the experiment's tolerance */
     compute_start(f);
+    if (settle_switches(f) != DY_FMU_OK)
+        return DY_FMU_ERROR;
     if (m->base_period > 0.0)
         f->tick = (long)floor(f->t / m->base_period) + 1;
     if (m->n_events == 0)
@@ -216,8 +258,7 @@ const dy_variable *dy_fmu_variable(const dy_fmu *f, unsigned int vr)
     return NULL;
 }
 
-/* Calls of the model that may run torn loops: a failed Newton iteration is an error. */
-static dy_fmu_status loops_checked(const dy_fmu *f)
+dy_fmu_status dy_fmu_loops_checked(const dy_fmu *f)
 {
     const dy_model *m = f->m;
     if (!dy_loop_failed(m))
@@ -235,7 +276,7 @@ dy_fmu_status dy_fmu_derivatives(dy_fmu *f, const double **xdot)
     dy_clear_loops(m);
     dy_call_model(m->rhs_d, m->rhs, f->t, f->x, f->p, f->d, f->xdot);
     f->xdot_valid = !dy_loop_failed(m);
-    return loops_checked(f);
+    return dy_fmu_loops_checked(f);
 }
 
 static dy_fmu_status columns(dy_fmu *f)
@@ -246,7 +287,7 @@ static dy_fmu_status columns(dy_fmu *f)
     dy_clear_loops(m);
     dy_call_model(m->columns_d, m->columns, f->t, f->x, f->p, f->d, f->y);
     f->y_valid = !dy_loop_failed(m);
-    return loops_checked(f);
+    return dy_fmu_loops_checked(f);
 }
 
 dy_fmu_status dy_fmu_get(dy_fmu *f, unsigned int vr, double *value)
@@ -330,58 +371,6 @@ void dy_fmu_indicators(dy_fmu *f, double *g)
         dy_events_roots(f->m, f->t, f->x, f->p, f->d, g);
 }
 
-/* The slot of vr's variable if it is of this kind, else -1 (logged). */
-static int slot_of(dy_fmu *f, unsigned int vr, dy_kind kind, const char *role)
-{
-    const dy_variable *v = dy_fmu_variable(f, vr);
-    if (v == NULL)
-        return -1;
-    if (v->kind != kind) {
-        dy_fmu_error(f, "directional derivatives of %s: %s is not a %s (dynco gives "
-                     "the analytic Jacobian, derivatives with respect to states)",
-                     f->m->name, v->name, role);
-        return -1;
-    }
-    return v->slot;
-}
-
-/* J[row][column] from the model's nonzeros (dy_model.h: by compressed columns). */
-static double jacobian_entry(const dy_model *m, const double *nonzeros, int row, int column)
-{
-    int k;
-    for (k = m->jac_column_start[column]; k < m->jac_column_start[column + 1]; ++k)
-        if (m->jac_row[k] == row)
-            return nonzeros[k];
-    return 0.0;
-}
-
-dy_fmu_status dy_fmu_directional(dy_fmu *f, const unsigned int *unknowns, size_t n_unknowns,
-                                 const unsigned int *knowns, size_t n_knowns,
-                                 const double *dv_known, double *dv_unknown)
-{
-    const dy_model *m = f->m;
-    size_t i, j;
-    if (m->jac == NULL && m->jac_d == NULL)
-        return dy_fmu_error(f, "%s has no analytic Jacobian", m->name);
-    dy_clear_loops(m);
-    dy_call_model(m->jac_d, m->jac, f->t, f->x, f->p, f->d, f->J);
-    if (loops_checked(f) != DY_FMU_OK)
-        return DY_FMU_ERROR;
-    for (i = 0; i < n_unknowns; ++i) {
-        int row = slot_of(f, unknowns[i], DY_DERIVATIVE, "state derivative");
-        if (row < 0)
-            return DY_FMU_ERROR;
-        dv_unknown[i] = 0.0;
-        for (j = 0; j < n_knowns; ++j) {
-            int column = slot_of(f, knowns[j], DY_STATE, "state");
-            if (column < 0)
-                return DY_FMU_ERROR;
-            dv_unknown[i] += jacobian_entry(m, f->J, row, column) * dv_known[j];
-        }
-    }
-    return DY_FMU_OK;
-}
-
 int dy_fmu_due(const dy_fmu *f)
 {
     int k;
@@ -425,6 +414,7 @@ static void first_round(dy_fmu *f, const int *roots)
     if (sample_due(f)) {
         m->discrete_update(f->t, f->x, f->p, f->d, f->tick);
         ++f->tick;
+        settle_switches(f); /* created at initialisation: cannot fail here */
     }
 }
 
@@ -515,6 +505,7 @@ dy_fmu_status dy_fmu_check(dy_fmu *f, unsigned allowed, const char *function)
 {
     if (f == NULL)
         return DY_FMU_ERROR;
+    dy_fmu_bind_loops(f);
     if (allowed & DY_FMU_IN(f->phase))
         return DY_FMU_OK;
     return dy_fmu_error(f, "%s may not be called when %s is %s", function, f->m->name,

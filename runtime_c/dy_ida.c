@@ -142,7 +142,8 @@ static void report_static_states(const dy_model *m)
     for (i = 0; i < m->n_differential; ++i)
         fprintf(dy_messages(), "%s %s", i ? "," : "", m->state_names[i]);
     fputs(" at the start values: where they no longer determine the other unknowns, "
-          "the model needs dynamic state selection, which dynco does not do", dy_messages());
+          "the model needs dynamic state selection, which dynco does only for one "
+          "constraint choosing between two states that no event sets", dy_messages());
 }
 
 static void report_cause(const dy_stepper *s, const dy_callbacks *rs)
@@ -249,7 +250,7 @@ static const dy_stepper_ops ida_ops = {
     ida_root_init, IDASetRootDirection, IDASetNoInactiveRootWarn, IDAGetRootInfo,
     IDAGetReturnFlagName, IDAGetNumSteps, IDAGetLastStep, IDAGetErrWeights,
     IDAGetEstLocalErrors, never_stiff_failure, ida_print_stats, ida_free,
-    report_cause, "no consistent values"};
+    report_cause, "no consistent values", NULL};
 
 #if IDA_ROOT_RETURN != DY_STEP_ROOT || IDA_TOO_MUCH_WORK != DY_STEP_TOO_MUCH_WORK || \
     IDA_NORMAL != DY_NORMAL
