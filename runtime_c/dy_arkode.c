@@ -83,10 +83,6 @@ static const dy_stepper_ops arkode_ops = {
  * order 8 before 6.7: its error estimate uses stages at the step's two ends
  * only, so it cannot see an error in what depends on t alone, and a pulse
  * input within one step passes with a wrong impulse and no rejected step. */
-#if SUNDIALS_VERSION_MAJOR > 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR >= 7)
-#define DY_HAVE_VERNER 1
-#endif
-
 static int set_table(void *mem, int order)
 {
 #ifdef DY_HAVE_VERNER
@@ -94,25 +90,6 @@ static int set_table(void *mem, int order)
         return ERKStepSetTableNum(mem, ARKODE_VERNER_13_7_8);
 #endif
     return DY_ARK(SetOrder)(mem, order == 0 ? 5 : order);
-}
-
-/* Stability limits measured where the steps are held by stability, on ROBER
- * (benchmarks/README.md): Dormand-Prince 5(4) 3.2, Verner 8(7) 5.9, Fehlberg
- * 7(8) 0.4 (its error estimate rejects steps long before it turns unstable);
- * the other orders' tables about 2. */
-int dy_arkode_order(const dy_options *o, double *stability_limit)
-{
-    int order = o->erk_order;
-#ifdef DY_HAVE_VERNER
-    if (order == 0 || order == 8) {
-        *stability_limit = 5.9;
-        return 8;
-    }
-#endif
-    if (order == 0)
-        order = 5;
-    *stability_limit = order == 5 ? 3.2 : order == 8 ? 0.4 : 2.0;
-    return order;
 }
 
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,

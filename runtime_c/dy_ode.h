@@ -91,8 +91,14 @@ int dy_cvode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
 int dy_arkode_create(dy_stepper *s, const dy_model *m, const dy_options *o,
                      dy_callbacks *rs, double t0, const double *x0);
 /* The order of the table dy_arkode_create sets for o, and the stability limit
- * of its steps: the largest |h lambda| on the negative real axis it takes. */
+ * of its steps: the largest |h lambda| on the negative real axis it takes
+ * (dy_stepper.c's, not dy_arkode.c's: the run in dy_ode.c asks for it, and the
+ * DAE executable links that run without ARKODE). */
 int dy_arkode_order(const dy_options *o, double *stability_limit);
+/* Verner's 8(7) pair, dy_arkode_create's default table where SUNDIALS has it */
+#if SUNDIALS_VERSION_MAJOR > 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR >= 7)
+#define DY_HAVE_VERNER 1
+#endif
 /* IDA BDF for a DAE (m->residual), its unknowns made consistent at t0. */
 int dy_ida_create(dy_stepper *s, const dy_model *m, const dy_options *o, int method,
                   dy_callbacks *rs, double t0, const double *x0);

@@ -63,3 +63,21 @@ int dy_ode_step_to(dy_stepper *s, double t, double stop, double *tret)
     return flag == DY_STEP_ROOT || flag < 0 ? flag : DY_STEP_REACHED;
 }
 
+/* Stability limits measured where the steps are held by stability, on ROBER
+ * (benchmarks/README.md): Dormand-Prince 5(4) 3.2, Verner 8(7) 5.9, Fehlberg
+ * 7(8) 0.4 (its error estimate rejects steps long before it turns unstable);
+ * the other orders' tables about 2. */
+int dy_arkode_order(const dy_options *o, double *stability_limit)
+{
+    int order = o->erk_order;
+#ifdef DY_HAVE_VERNER
+    if (order == 0 || order == 8) {
+        *stability_limit = 5.9;
+        return 8;
+    }
+#endif
+    if (order == 0)
+        order = 5;
+    *stability_limit = order == 5 ? 3.2 : order == 8 ? 0.4 : 2.0;
+    return order;
+}
