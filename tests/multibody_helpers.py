@@ -31,3 +31,18 @@ def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray,
 def close(a: np.ndarray, b: np.ndarray, rtol: float = 1e-12) -> bool:
     scale = max(np.abs(b).max(), 1e-300)
     return bool(np.abs(a - b).max() <= rtol * scale)
+
+
+def evaluate_accelerations(model_ir, state: dict[str, float], speeds: list[str]) -> np.ndarray:
+    """dynco's der(speed) at `state` where the model solves no mass matrix (articulated
+    bodies: features/multibody/articulated.py)."""
+    ode = run(model_ir, through="structure").system
+    assert not any(s.method == CHOLESKY for s in ode.linear_systems), "M z' = Q is solved"
+    env: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in ode.parameters:
+        env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))
+    env.update({symbol(name): sympy.Float(value) for name, value in state.items()})
+    env[symbol("time")] = sympy.Float(0)
+    for sym, expr in ode.assignments:
+        env[sym] = expr.xreplace(env)
+    return np.array([float(env[symbol(f"der({name})")]) for name in speeds])

@@ -15,6 +15,7 @@ children's, so the derivation grows like the code.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -27,8 +28,8 @@ from dynco.features.multibody.vectors import (
 
 class Motion(Protocol):
     rotation: Mat
-    omega_partials: dict[int, Vec]
-    velocity_partials: dict[int, Vec]
+    omega_partials: Mapping[int, Vec]
+    velocity_partials: Mapping[int, Vec]
     introduced: frozenset[int]
 
 
@@ -116,7 +117,7 @@ class CompositeTree:
         composites: dict[str, _Composite] = {}
         for name in reversed(self.frames):
             parts = [self._moved(composites[c], c) for c in self.children[name] if c in composites]
-            parts += [_body_about_origin(b) for b in self.builder.system.bodies.values()
+            parts += [body_about_origin(b) for b in self.builder.system.bodies.values()
                       if b.frame == name]
             if parts:
                 composites[name] = self._defined(name, _sum_composites(parts))
@@ -180,7 +181,7 @@ def _partial(motion: Motion, p: int) -> tuple[Vec, Vec]:
     return motion.velocity_partials.get(p, ZERO_VEC), motion.omega_partials.get(p, ZERO_VEC)
 
 
-def _body_about_origin(body: mb.Body) -> _Composite:
+def body_about_origin(body: mb.Body) -> _Composite:
     c = body.cg
     squared = dot(c, c)
     inertia = tuple(tuple(body.inertia[i][j] + body.mass * ((squared if i == j else ZERO)

@@ -15,6 +15,7 @@ of non-trivial speeds leave as LinearSystems, solved numerically in the generate
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,10 +26,11 @@ from dynco.compiler.ir.linear_system import CHOLESKY, LU, LinearSystem
 from dynco.dsl.expr import TIME, der, symbol
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.features.multibody import ir as mb
+from dynco.features.multibody.articulated import explicit_accelerations
 from dynco.features.multibody.composite import CompositeTree
 from dynco.features.multibody.constraints import apply_constraints
-from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Vec, add, cross, dot,
-                                              mat_mat, mat_vec, scale, step_axis,
+from dynco.features.multibody.vectors import (IDENTITY, ZERO, ZERO_VEC, Mat, Partials, Vec, add,
+                                              cross, dot, mat_mat, mat_vec, scale, step_axis,
                                               step_rotation, transpose)
 
 SINGULAR_CONDITION = 1e12
@@ -65,8 +67,8 @@ class _Motion:
     """From the parent: components in this frame -> components in the parent."""
     omega: Vec
     velocity: Vec
-    omega_partials: dict[int, Vec]
-    velocity_partials: dict[int, Vec]
+    omega_partials: Mapping[int, Vec]
+    velocity_partials: Mapping[int, Vec]
     """d omega / d z_p and d velocity / d z_p for the speeds p they depend on."""
     alpha_rest: Vec
     accel_rest: Vec
@@ -97,6 +99,8 @@ class _Jourdain:
         self.forces: list[sympy.Expr] = [ZERO] * len(self.speeds)
         self.tree: CompositeTree | None = None
         """Where the speeds enter at one frame each: M and Q by composite bodies."""
+        self.accelerations: list[sympy.Expr] | None = None
+        """z' by articulated bodies for long trees, instead of M z' = Q."""
 
     # -- named intermediate quantities ---------------------------------------------
     def define(self, name: str, expr: sympy.Expr) -> sympy.Expr:
@@ -159,23 +163,24 @@ class _Jourdain:
         parent_omega = self.define_vec(f"{n}.wP", mat_vec(back, parent.omega))
         omega = self.define_vec(f"{n}.w", add(parent_omega, relative_omega))
         relative_partials = self.partials(relative_omega)
-        omega_partials = {
-            p: self.define_vec(f"{n}.dw{p}", add(mat_vec(back, parent.omega_partials.get(p, ZERO_VEC)),
-                                                  relative_partials.get(p, ZERO_VEC)))
-            for p in parent.omega_partials.keys() | relative_partials.keys()}
+        omega_partials = Partials(
+            parent.omega_partials.keys() | relative_partials.keys(),
+            lambda p: self.define_vec(f"{n}.dw{p}", add(
+                mat_vec(back, parent.omega_partials.get(p, ZERO_VEC)),
+                relative_partials.get(p, ZERO_VEC))))
         alpha_rest = self.define_vec(f"{n}.aR", add(
             mat_vec(back, parent.alpha_rest), cross(parent_omega, relative_omega),
             self.rate_vec(relative_omega)))
         velocity = self.define_vec(f"{n}.v", mat_vec(back, add(
             parent.velocity, cross(parent.omega, offset), offset_rate)))
         offset_partials = self.partials(offset_rate)
-        velocity_partials = {
-            p: self.define_vec(f"{n}.dv{p}", mat_vec(back, add(
+        velocity_partials = Partials(
+            parent.velocity_partials.keys() | parent.omega_partials.keys()
+            | offset_partials.keys(),
+            lambda p: self.define_vec(f"{n}.dv{p}", mat_vec(back, add(
                 parent.velocity_partials.get(p, ZERO_VEC),
                 cross(parent.omega_partials.get(p, ZERO_VEC), offset),
-                offset_partials.get(p, ZERO_VEC))))
-            for p in parent.velocity_partials.keys() | parent.omega_partials.keys()
-            | offset_partials.keys()}
+                offset_partials.get(p, ZERO_VEC)))))
         accel_rest = self.define_vec(f"{n}.accR", mat_vec(back, add(
             parent.accel_rest, cross(parent.alpha_rest, offset),
             cross(parent.omega, cross(parent.omega, offset)),
@@ -269,7 +274,8 @@ class _Jourdain:
             self.add_force(force)
         for spring in self.system.springs:
             self.add_spring(spring)
-        if self.tree is not None:
+        self.accelerations = explicit_accelerations(self.tree)
+        if self.tree is not None and self.accelerations is None:
             self.mass = self.tree.mass_matrix()
             self.forces = self.tree.generalized_forces()
 
@@ -390,9 +396,12 @@ class _Jourdain:
         return out
 
     def kinematic_equations(self) -> list[FlatEquation]:
-        return [FlatEquation(der(symbol(s.rate_of)), symbol(name), f"der({s.rate_of}) = {name}",
-                             s.loc)
-                for name, s in self.system.speeds.items() if s.rate_of is not None]
+        rates = [FlatEquation(der(symbol(s.rate_of)), symbol(name), f"der({s.rate_of}) = {name}",
+                              s.loc)
+                 for name, s in self.system.speeds.items() if s.rate_of is not None]
+        return rates + [FlatEquation(der(symbol(name)), z, f"der({name}) by articulated bodies",
+                                     self.system.loc)
+                        for name, z in zip(self.speeds, self.accelerations or [])]
 
     def kinematics_system(self) -> LinearSystem | None:
         """K(y) y' = z for the coordinates whose speeds are body-fixed velocities."""
@@ -425,7 +434,7 @@ class _Jourdain:
 
     def linear_systems(self) -> list[LinearSystem]:
         kinematics = self.kinematics_system()
-        dynamics = [self.mass_system()] if self.speeds else []
+        dynamics = [self.mass_system()] if self.speeds and self.accelerations is None else []
         return ([kinematics] if kinematics else []) + dynamics
 
 

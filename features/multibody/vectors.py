@@ -1,6 +1,8 @@
 """Small vector algebra on 3-tuples of sympy expressions, for the multibody phase."""
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Mapping, Set as AbstractSet
+
 import sympy
 
 Vec = tuple[sympy.Expr, sympy.Expr, sympy.Expr]
@@ -75,3 +77,27 @@ def step_axis(axis: int, direction: Vec | None, later: Mat) -> Vec:
         return later[axis]
     length = sympy.sqrt(dot(direction, direction))
     return mat_vec(transpose(later), tuple(e / length for e in direction))  # type: ignore
+
+
+class Partials(Mapping[int, Vec]):
+    """d v / d z_p for a known set of speeds p, each made (and defined) when first read:
+    a frame's partials for its ancestors' speeds are O(n^2) in a chain, and the
+    articulated-body recursion reads only the joint's own."""
+
+    def __init__(self, speeds: AbstractSet[int], make: Callable[[int], Vec]) -> None:
+        self._speeds = frozenset(speeds)
+        self._make = make
+        self._made: dict[int, Vec] = {}
+
+    def __getitem__(self, p: int) -> Vec:
+        if p not in self._speeds:
+            raise KeyError(p)
+        if p not in self._made:
+            self._made[p] = self._make(p)
+        return self._made[p]
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(sorted(self._speeds))
+
+    def __len__(self) -> int:
+        return len(self._speeds)

@@ -9,7 +9,7 @@ from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
 from dynco.compiler.ir.system import ExplicitBlock, OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 from dynco.compiler.phases.derive.layout import storage_layout
-from dynco.compiler.phases.derive.program import program_blocks
+from dynco.compiler.phases.derive.program import deeply_nested, program_blocks
 from dynco.compiler.phases.derive.residual import residual_model
 from dynco.compiler.phases.derive.sparsity import jacobian_code, jacobian_nonzeros, pattern_of
 from dynco.compiler.phases.derive.switching import Switching, frozen_switches, switch_events
@@ -29,7 +29,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     switches = frozen_switches(ode) if switching else None
     frozen = ode if switches is None else switches.system
     indicators = None
-    if ode.linear_systems or ode.torn_blocks:
+    if ode.linear_systems or ode.torn_blocks or deeply_nested(ode):
         rhs, jacobian, column_block, program = program_blocks(frozen, recorded)
         values: dict[sympy.Symbol, sympy.Expr] = {}  # the events read the program's values
         analytic = jacobian is not None

@@ -26,7 +26,24 @@ def program_blocks(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]]
     program = build_program(ode)
     rhs = CodeBlock([], list(enumerate(ode.derivatives)))
     columns = CodeBlock([], [(i, e) for i, (_, e) in enumerate(recorded)])
-    return rhs, implicit_jacobian(ode), columns, program
+    jacobian = None if deeply_nested(ode) else implicit_jacobian(ode)  # it substitutes
+    return rhs, jacobian, columns, program
+
+
+PROGRAM_DEPTH = 40
+"""Assignments nested deeper than this (each reading the one before, as in an
+articulated-body recursion) stay a program: substituted into each other they would grow
+exponentially with the depth."""
+
+
+def deeply_nested(ode: OdeSystem) -> bool:
+    """Whether the longest chain of assignments reading assignments exceeds PROGRAM_DEPTH."""
+    depth: dict[sympy.Symbol, int] = {}
+    for sym, expr in ode.assignments:
+        depth[sym] = 1 + max((depth[s] for s in expr.free_symbols if s in depth), default=0)
+        if depth[sym] > PROGRAM_DEPTH:
+            return True
+    return False
 
 
 def build_program(ode: OdeSystem) -> Program:

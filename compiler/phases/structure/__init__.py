@@ -114,6 +114,9 @@ def _structured(flat: FlatModel, elimination: Elimination,
         return _explicit(flat, residuals, unknowns, system_nodes, list(flat.states), [],
                          recording)
     definitions = {symbol(n): v.expr for n, v in flat.variables.items() if v.expr is not None}
+    if flat.experiment.solver != "ida" and _explicit_ode(flat, residuals, definitions):
+        unknowns = {derivative_symbol(s): f"der({s})" for s in flat.states}
+        return _explicit(flat, residuals, unknowns, {}, list(flat.states), [], recording)
     reduced = reduce_index(flat, residuals, definitions, elimination.removed)
     if flat.experiment.solver == "ida":
         return _implicit(flat, reduced, definitions, recording)
@@ -245,6 +248,27 @@ def _overridden_starts(flat: FlatModel, blocks: list[Block], differential: list[
                 f"the start value {given:g} of {name} cannot be honoured: the constraints "
                 f"determine {name}, which is {computed:.6g} at t = 0", state.loc))
     return warnings
+
+
+def _explicit_ode(flat: FlatModel, residuals, definitions: dict[sympy.Symbol, sympy.Expr]
+                  ) -> bool:
+    """Every equation der(x) = f with no derivative in f or in a defined variable, one per
+    state, and no undefined variable: index 0, so no reduction (whose expansion of the
+    definitions grows exponentially with their depth, e.g. articulated-body recursions)."""
+    derivatives = {derivative_symbol(s) for s in flat.states}
+    if len(residuals) != len(derivatives) or any(v.expr is None for v in flat.variables.values()):
+        return False
+    solved = set()
+    for _, residual in residuals:
+        present = residual.free_symbols & derivatives
+        if len(present) != 1:
+            return False
+        (derivative,) = present
+        if (residual - derivative).free_symbols & derivatives:
+            return False
+        solved.add(derivative)
+    return solved == derivatives and not any(
+        expr.free_symbols & derivatives for expr in definitions.values())
 
 
 def _check_derivatives_known(flat: FlatModel, residuals, to_dummy) -> None:
