@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from dynco.compiler.numbers import decimal_number
+from dynco.compiler.numbers import decimal_number, number_range
 from dynco.compiler.targets.embedded.cli import add_embedded_arguments, build_embedded_command
 from dynco.compiler.targets.fmu.cli import add_fmu_arguments, build_fmu_command
 from dynco.dsl.ir.solvers import LINEAR_SOLVERS, METHODS
@@ -92,6 +92,9 @@ def _parser() -> argparse.ArgumentParser:
     analyze.add_argument("--time-budget", type=decimal_number, metavar="SECONDS",
                          default=120.0, help="with --stability-limit: the most a numeric "
                          "search may take (default 120 s)")
+    analyze.add_argument("--stability-range", type=_stability_range, metavar="LO:HI",
+                         help="with --stability-limit: look for the limits between LO and HI "
+                         "only (default: 8 decades either side of the nominal value)")
     analyze.add_argument("--lyapunov", action="store_true",
                          help="check the model's lyapunov section (the default when it has one)")
     analyze.add_argument("--auto", action="store_true",
@@ -292,7 +295,7 @@ def _analyze(args) -> int:
                      stability_limit=args.stability_limit, time_budget=args.time_budget,
                      lyapunov=args.lyapunov, auto=args.auto, sample_time=args.sample_time,
                      regressor=args.regressor, unknown=args.unknown, progress=_progress,
-                     frf=_frf_band(args))
+                     frf=_frf_band(args), stability_range=args.stability_range)
     print(json.dumps(report.to_json(), indent=2) if args.json else report.to_text(), end="",
           flush=True)
     for kind, file in args.plot:
@@ -302,6 +305,14 @@ def _analyze(args) -> int:
                            response=report.frf)
         _progress(f"wrote {file}")
     return 0 if report.claims_hold else EXIT_CLAIM_FAILED
+
+
+def _stability_range(text: str) -> tuple[float, float]:
+    """--stability-range LO:HI -> (LO, HI)."""
+    try:
+        return number_range(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _frf_band(args):

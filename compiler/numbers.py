@@ -14,3 +14,15 @@ def decimal_number(text: str) -> float:
     if value is None or not math.isfinite(value):
         raise ValueError(text)
     return value
+
+
+def number_range(text: str) -> tuple[float, float]:
+    """"LO:HI" -> (LO, HI), two decimal numbers with LO < HI (ValueError otherwise)."""
+    parts = text.split(":")
+    try:
+        low, high = (decimal_number(p) for p in parts)
+    except ValueError:
+        raise ValueError(f"expected LO:HI (two numbers), got {text!r}") from None
+    if not low < high:
+        raise ValueError(f"expected LO < HI, got {text!r}")
+    return low, high

@@ -33,6 +33,8 @@ class AnalysisRequest:
     stability_parameter: str | None = None
     time_budget: float = DEFAULT_TIME_BUDGET
     """Seconds a numeric stability search may take."""
+    stability_range: tuple[float, float] | None = None
+    """The parameter's values the stability limit is looked for between."""
     progress: Callable[[str], None] | None = None
     """Where long analyses report how far they are (the CLI: a line on stderr)."""
     auto_lyapunov: bool = False
@@ -114,7 +116,8 @@ def analyse(products: Products, request: AnalysisRequest) -> AnalysisReport:
     if request.stability_parameter:
         report.stability_limit = stability_limit(loop, report.equilibrium,
                                                  request.stability_parameter,
-                                                 request.time_budget, request.progress)
+                                                 request.time_budget, request.progress,
+                                                 request.stability_range)
     if request.auto_lyapunov:
         report.auto_lyapunov = auto_lyapunov(report.linearisation.A, request.sample_time)
     if request.certificate:

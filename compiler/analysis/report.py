@@ -59,7 +59,7 @@ def to_json(report: AnalysisReport) -> dict:
             "conditions": limit.conditions,
             "characteristic_polynomial": limit.characteristic_polynomial,
             "searched": list(limit.searched) if limit.searched else None,
-            "note": limit.note, "verified": limit.verified}
+            "note": limit.note, "distrusted": limit.distrusted, "verified": limit.verified}
     if report.auto_lyapunov is not None:
         auto = report.auto_lyapunov
         data["auto_lyapunov"] = {
@@ -272,6 +272,8 @@ def _stability_text(limit) -> list[str]:
     if limit.searched:
         lines.append(f"  searched {_fmt(limit.searched[0])} .. {_fmt(limit.searched[1])}; "
                      "interval ends at these bounds are not limits")
+    if limit.distrusted:
+        lines.append(f"  {limit.distrusted}")
     state = f"stable, in ({_fmt(inside[0])}, {_fmt(inside[1])})" if inside else "NOT stable"
     lines.append(f"  nominal {limit.parameter} = {limit.nominal:g}: {state}")
     return lines

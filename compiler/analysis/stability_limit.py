@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+import scipy.linalg
 import sympy
 
 from dynco.compiler.analysis.equilibrium import Equilibrium, find_equilibrium
@@ -31,6 +32,9 @@ MAX_ROUTH_ORDER = 12
 _GRID_DECADES = 8
 _GRID_POINTS_PER_DECADE = 12
 _BISECTIONS = 80
+_TRUST_FACTOR = 100.0
+"""An eigenvalue's real part decides stability only when it exceeds this many times its
+rounding bound, condition number x machine epsilon x |A| (Wilkinson)."""
 _VERIFY_OFFSET = 1e-4
 """Verification points lie this far inside and outside a limit, relative to its scale."""
 DEFAULT_TIME_BUDGET = 120.0
@@ -56,6 +60,9 @@ class StabilityLimit:
     """For the numeric search: the range searched (limits at its ends are not limits)."""
     note: str | None = None
     """Why the symbolic method was not tried, when it was not."""
+    distrusted: str | None = None
+    """For the numeric search: where the eigenvalues could not decide, and what was left
+    out because of it."""
 
     @property
     def nominal_interval(self) -> tuple[float, float] | None:
@@ -67,10 +74,11 @@ class StabilityLimit:
 
 def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str,
                     time_budget: float = DEFAULT_TIME_BUDGET,
-                    progress: Progress | None = None) -> StabilityLimit:
-    """Where the loop linearised at `equilibrium` is stable, as `name` varies; a numeric
-    search stops after `time_budget` seconds with an error saying what it found so far, and
-    reports how far it is to `progress`."""
+                    progress: Progress | None = None,
+                    search_range: tuple[float, float] | None = None) -> StabilityLimit:
+    """Where the loop linearised at `equilibrium` is stable, as `name` varies (within
+    `search_range`, when given); a numeric search stops after `time_budget` seconds with an
+    error saying what it found so far, and reports how far it is to `progress`."""
     flat_name = resolve_parameter(loop.ode, name, model_file(loop.model), free_only=True)
     parameter = symbol(flat_name)
     nominal = loop.values[parameter]
@@ -81,7 +89,7 @@ def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str,
     reason = without_closed_form(loop)
     if reason is not None:
         moving = not _stays_an_equilibrium(loop, equilibrium, parameter)
-        result = _search(loop, equilibrium, parameter, nominal, moving, clock())
+        result = _search(loop, equilibrium, parameter, nominal, moving, clock(), search_range)
         result.note = f"Routh-Hurwitz not tried: {reason}"
         return result
     general = jacobians(frozen_switching(loop, equilibrium))["A"]
@@ -91,8 +99,20 @@ def stability_limit(loop: ClosedLoop, equilibrium: Equilibrium, name: str,
     if not moving and general.shape[0] <= MAX_ROUTH_ORDER:
         result = _routh(loop, equilibrium, general, parameter, nominal)
         if result is not None:
-            return result
-    return _search(loop, equilibrium, parameter, nominal, moving, clock())
+            return _within(result, search_range)
+    return _search(loop, equilibrium, parameter, nominal, moving, clock(), search_range)
+
+
+def _within(result: StabilityLimit, search_range: tuple[float, float] | None
+            ) -> StabilityLimit:
+    """The exact intervals cut to the range asked for."""
+    if search_range is None:
+        return result
+    low, high = search_range
+    result.intervals = [(max(a, low), min(b, high)) for a, b in result.intervals
+                        if a < high and b > low]
+    result.searched = search_range
+    return result
 
 
 _SWITCHING = (sympy.Min, sympy.Max, sympy.Piecewise, sympy.Abs, sympy.sign)
@@ -259,8 +279,9 @@ def _merge(intervals: list[tuple[float, float]]) -> list[tuple[float, float]]:
 
 
 def _eigen_test(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Symbol,
-                moving: bool) -> Callable[[float], bool]:
-    """stable(value): all eigenvalues of A in the left half-plane at that parameter value."""
+                moving: bool, distrusted: set[float] | None = None) -> Callable[[float], bool]:
+    """stable(value): all eigenvalues of A in the left half-plane at that parameter value;
+    the values where rounding could flip the answer go into `distrusted`."""
     evaluate = state_matrix_function(loop)
     states = list(equilibrium.states)
 
@@ -282,8 +303,27 @@ def _eigen_test(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Sym
             return False
         kept = [i for i in range(len(states)) if i not in equilibrium.drifting]
         matrix = matrix[np.ix_(kept, kept)]  # a steady motion: the states at rest, as linearised
-        return bool(np.all(np.isfinite(matrix)) and np.max(np.linalg.eigvals(matrix).real) < 0)
+        if not np.all(np.isfinite(matrix)):
+            return False
+        real_parts, trusted = _decisive_eigenvalues(matrix)
+        if not trusted and distrusted is not None:
+            distrusted.add(value)
+        return bool(np.max(real_parts) < 0)
     return stable
+
+
+def _decisive_eigenvalues(matrix: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The eigenvalues' real parts, and whether each is farther from zero than its
+    rounding error (its condition number |y||x|/|y^H x| x eps x |A|_F, times a margin)."""
+    if matrix.size == 0:
+        return np.array([-np.inf]), True
+    values, left, right = scipy.linalg.eig(matrix, left=True, right=True)
+    overlap = np.abs(np.sum(left.conj() * right, axis=0))
+    lengths = np.linalg.norm(left, axis=0) * np.linalg.norm(right, axis=0)
+    with np.errstate(divide="ignore"):
+        condition = np.where(overlap > 0, lengths / overlap, np.inf)
+    bound = _TRUST_FACTOR * condition * np.finfo(float).eps * np.linalg.norm(matrix)
+    return values.real, bool(np.all(np.abs(values.real) > bound))
 
 
 def _verify(result: StabilityLimit, stable: Callable[[float], bool]) -> bool:
@@ -326,20 +366,25 @@ class _Clock:
 
 
 def _search(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Symbol,
-            nominal: float, moving: bool, clock: _Clock) -> StabilityLimit:
-    stable = _eigen_test(loop, equilibrium, parameter, bool(moving))
+            nominal: float, moving: bool, clock: _Clock,
+            search_range: tuple[float, float] | None = None) -> StabilityLimit:
+    distrusted: set[float] = set()
+    stable = _eigen_test(loop, equilibrium, parameter, bool(moving), distrusted)
     scale = abs(nominal) if nominal else 1.0
-    magnitudes = scale * np.logspace(-_GRID_DECADES, _GRID_DECADES,
-                                     2 * _GRID_DECADES * _GRID_POINTS_PER_DECADE + 1)
-    grid = sorted({*(-magnitudes), 0.0, *magnitudes, nominal})
+    grid = _grid(nominal, scale, search_range)
+    start = min(range(len(grid)), key=lambda i: abs(grid[i] - nominal))
     status: dict[int, bool] = {}
     try:
-        _scan_outward(grid, grid.index(nominal), stable, status, clock)
+        _scan_outward(grid, start, stable, status, clock)
+        undecided = {i for i in status if grid[i] in distrusted}
         intervals = _stable_runs(grid, [status[i] for i in range(len(grid))], stable, clock)
         snap = lambda v: 0.0 if abs(v) < 1e-12 * scale else float(v)  # noqa: E731
         intervals = [(snap(low), snap(high)) for low, high in intervals]
-        result = StabilityLimit(parameter.name, nominal, SEARCH, intervals,
-                                searched=(float(grid[0]), float(grid[-1])))
+        kept = [(a, b) for a, b in intervals if _decided(grid, undecided, a, b)]
+        result = StabilityLimit(parameter.name, nominal, SEARCH, kept,
+                                searched=(float(grid[0]), float(grid[-1])),
+                                distrusted=_distrust_note(grid, undecided, len(intervals) - len(kept),
+                                                          parameter.name))
         result.verified = _verify(result, lambda v: _safe(stable, v, clock))
     except _OutOfTime:
         raise DyncoError(_out_of_time(grid, status, clock), model_file(loop.model),
@@ -347,6 +392,41 @@ def _search(loop: ClosedLoop, equilibrium: Equilibrium, parameter: sympy.Symbol,
                          f"operating point (--at) where no min, max, abs or if_else switches, "
                          f"so that the exact Routh-Hurwitz path applies") from None
     return result
+
+
+def _grid(nominal: float, scale: float, search_range: tuple[float, float] | None
+          ) -> list[float]:
+    """A logarithmic grid of 12 values a decade over 8 decades either side of the nominal
+    value's scale, both signs and 0, cut to `search_range` (its ends added)."""
+    magnitudes = scale * np.logspace(-_GRID_DECADES, _GRID_DECADES,
+                                     2 * _GRID_DECADES * _GRID_POINTS_PER_DECADE + 1)
+    grid = {*(-magnitudes), 0.0, *magnitudes, nominal}
+    if search_range is not None:
+        low, high = search_range
+        grid = {v for v in grid if low <= v <= high} | {low, high}
+    return sorted(float(v) for v in grid)
+
+
+def _decided(grid: list[float], undecided: set[int], low: float, high: float) -> bool:
+    """Whether some grid value inside (low, high) was judged stable by eigenvalues whose
+    real parts are clear of their rounding: an interval only of undecided values may be
+    an artefact of rounding."""
+    inside = [i for i, v in enumerate(grid) if low <= v <= high]
+    return not inside or any(i not in undecided for i in inside)
+
+
+def _distrust_note(grid: list[float], undecided: set[int], dropped: int, name: str
+                   ) -> str | None:
+    if not undecided:
+        return None
+    values = [abs(grid[i]) for i in undecided]
+    text = (f"at {len(undecided)} of {len(grid)} values ({name} with |{name}| from "
+            f"{min(values):.3g} to {max(values):.3g}) an eigenvalue's real part is within its "
+            "rounding error of zero, so stability there is not decided")
+    if dropped:
+        text += (f"; {dropped} interval{'s' if dropped > 1 else ''} found only at such values "
+                 "not reported")
+    return text + "; narrow the search with --stability-range LO:HI"
 
 
 def _scan_outward(grid: list[float], start: int, stable: Callable, status: dict[int, bool],
