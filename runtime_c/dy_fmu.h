@@ -7,13 +7,15 @@
  * to hold, a timed one at its instant, the sampled states at each tick.
  *
  * Co-simulation (dy_fmu_step) integrates on the simulation's CVODE stepper
- * (dy_ode.h).
+ * (dy_ode.h, dy_fmu_cvode.c), or with `--method` on the embedded fixed-step
+ * loop (the generated <stem>_fmu_step.c, compiler/targets/fmu/fixed_step.py).
  */
 #ifndef DY_FMU_H
 #define DY_FMU_H
 
 #include <stddef.h>
 
+#include "dy_events.h"
 #include "dy_model.h"
 
 /* the status of every call, ordered as FMI's: ok < warning < discard < error */
@@ -50,12 +52,19 @@ typedef struct {
     double *xdot, *y, *g, *J;   /* computed: [n_states] [n_columns] [n_events], and J
                                  * the Jacobian's nonzeros (at most n*n) */
     double *pre_x, *pre_d, *times, *fired_time, *g_scale; /* events' work arrays */
-    unsigned char *holds, *fired, *state_set;   /* [n_events] [n_events] [n_states] */
+    unsigned char *holds, *fired, *state_set;   /* [n_events] [n_events] [n_states +
+                                                 * n_discrete] */
+    double *guess;              /* [n_loop_guesses] the torn loops' last solutions */
+    int *solved;                /* [n_loops]: the loops' convergence (dy_loops) */
+    size_t n_reals, n_flags;    /* the lengths of the blocks x and holds begin */
     int xdot_valid, y_valid;    /* xdot, y are those of the current t, x, p, d */
     int round;                  /* rounds of actions at this instant */
     long tick;                  /* the next sample is at tick * base_period */
     double rtol;                /* the integrator's tolerance (setup experiment) */
     int inputs_changed;         /* since the last co-simulation step */
+    dy_events switches;         /* the run's event logic (dy_events.h): switches
+                                 * settled at the start and after each sample */
+    int has_switches;           /* switches was created (dy_fmu_initialize) */
     dy_fmu_solver *solver;      /* co-simulation only; NULL before the first step */
     dy_fmu_phase phase;
     int co_simulation;
@@ -79,6 +88,11 @@ dy_fmu_status dy_fmu_error(const dy_fmu *f, const char *format, ...);
  * conditions hold at the start (they do not fire). */
 dy_fmu_status dy_fmu_initialize(dy_fmu *f);
 
+/* The model's torn loops (dy_model.h's one dy_loops) work on f's own guesses at f's
+ * tolerances until another instance binds its own: every call that may evaluate the
+ * model binds first (dy_fmu_check), so instances may be used interleaved. */
+void dy_fmu_bind_loops(dy_fmu *f);
+
 /* The variable with value reference vr, or NULL (logged). */
 const dy_variable *dy_fmu_variable(const dy_fmu *f, unsigned int vr);
 dy_fmu_status dy_fmu_get(dy_fmu *f, unsigned int vr, double *value);
@@ -93,8 +107,13 @@ dy_fmu_status dy_fmu_derivatives(dy_fmu *f, const double **xdot);
 /* The events' indicators; a timed event's is held at 1 (FMI schedules it by
  * its time instead). */
 void dy_fmu_indicators(dy_fmu *f, double *g);
-/* dv_unknown = J dv_known for derivatives (unknowns) and states (knowns), J
- * the model's analytic Jacobian. */
+/* After calls of the model that may run torn loops: an error (logged) when a
+ * Newton iteration failed. */
+dy_fmu_status dy_fmu_loops_checked(const dy_fmu *f);
+/* dv_unknown = J dv_known (dy_fmu_directional.c): unknowns derivatives, recorded
+ * variables (outputs) or states, knowns states or inputs. Derivatives with
+ * respect to states alone multiply the model's analytic Jacobian; any other
+ * pair is a central difference quotient along dv_known. */
 dy_fmu_status dy_fmu_directional(dy_fmu *f, const unsigned int *unknowns, size_t n_unknowns,
                                  const unsigned int *knowns, size_t n_knowns,
                                  const double *dv_known, double *dv_unknown);
@@ -146,6 +165,20 @@ dy_fmu_status dy_fmu_completed_step(dy_fmu *f, int *enter_event_mode);
 /* A co-simulation step from t (dy_fmu_step); after a stop event every further
  * step does nothing, *terminated set. */
 dy_fmu_status dy_fmu_do_step(dy_fmu *f, double t, double h, int *terminated);
+
+/* ---- the FMU state (dy_fmu_state.c): FMI's get, set, free and serialise ----
+ * A state is one block of bytes, also its serialised form; *state NULL: a new
+ * one is allocated, else the one given is overwritten. Saving and restoring
+ * restart co-simulation's CVODE at the state's t and x, so that a run continued
+ * from a state repeats the steps of the run that saved it. */
+dy_fmu_status dy_fmu_get_state(dy_fmu *f, void **state);
+dy_fmu_status dy_fmu_set_state(dy_fmu *f, const void *state);
+dy_fmu_status dy_fmu_free_state(dy_fmu *f, void **state);
+dy_fmu_status dy_fmu_state_size(dy_fmu *f, const void *state, size_t *size);
+dy_fmu_status dy_fmu_serialize_state(dy_fmu *f, const void *state, unsigned char *bytes,
+                                     size_t size);
+dy_fmu_status dy_fmu_deserialize_state(dy_fmu *f, const unsigned char *bytes, size_t size,
+                                       void **state);
 
 /* Co-simulation: integrates from f->t to f->t + h with CVODE, handling the
  * events on the way (dy_fmu_cvode.c); *terminated set when a stop event fired. */
