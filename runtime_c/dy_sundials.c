@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dy_nvector.h"
 #include "dy_sundials.h"
 
 #ifdef DY_HAVE_KLU
@@ -46,6 +47,7 @@ int dy_sundials_create(dy_sundials *s, int n, const double *x0)
     s->x = N_VNew_Serial(n, s->ctx);
     if (s->x == NULL)
         return -1;
+    dy_fast_vector(s->x);
     memcpy(NV_DATA_S(s->x), x0, (size_t)n * sizeof *x0);
     return 0;
 }
@@ -85,12 +87,10 @@ dy_linear_solver dy_linear_choice(const dy_model *m)
     if (!has_pattern(m) || m->n_states <= DY_DENSE_MAX_STATES ||
         m->jac_nnz > DY_SPARSE_MAX_DENSITY * n * n)
         return DY_LINEAR_DENSE;
-    if (band_columns(m) <= DY_BAND_MAX_WIDTH * n)
-        return DY_LINEAR_BAND;
 #ifdef DY_HAVE_KLU
     return DY_LINEAR_KLU;
 #else
-    return DY_LINEAR_DENSE;
+    return band_columns(m) <= DY_BAND_MAX_WIDTH * n ? DY_LINEAR_BAND : DY_LINEAR_DENSE;
 #endif
 }
 
@@ -159,10 +159,43 @@ static int create_band(dy_sundials *s, const dy_model *m, sunindextype n)
     return s->ls == NULL ? -1 : 0;
 }
 
+#ifdef DY_HAVE_KLU
+/* The model's pattern with every diagonal entry (dy_sparse_pattern); 0 or -1. */
+static int sparse_with_diagonal(dy_sparse_pattern *p, const dy_model *m)
+{
+    int n = m->n_states, j, k;
+    p->start = malloc((size_t)(n + 1) * sizeof *p->start);
+    p->rows = malloc((size_t)(m->jac_nnz + n) * sizeof *p->rows);
+    p->slot = malloc((size_t)(m->jac_nnz > 0 ? m->jac_nnz : 1) * sizeof *p->slot);
+    if (p->start == NULL || p->rows == NULL || p->slot == NULL)
+        return -1;
+    p->nnz = 0;
+    for (j = 0; j < n; ++j) {
+        int diagonal = 0;
+        p->start[j] = p->nnz;
+        for (k = m->jac_column_start[j]; k < m->jac_column_start[j + 1]; ++k) {
+            if (!diagonal && m->jac_row[k] >= j) {
+                diagonal = 1;
+                if (m->jac_row[k] > j)
+                    p->rows[p->nnz++] = j;
+            }
+            p->slot[k] = (int)p->nnz;
+            p->rows[p->nnz++] = m->jac_row[k];
+        }
+        if (!diagonal)
+            p->rows[p->nnz++] = j;
+    }
+    p->start[n] = p->nnz;
+    return 0;
+}
+#endif
+
 static int create_klu(dy_sundials *s, const dy_model *m, sunindextype n)
 {
 #ifdef DY_HAVE_KLU
-    s->J = SUNSparseMatrix(n, n, m->jac_nnz > 0 ? m->jac_nnz : 1, CSC_MAT, s->ctx);
+    if (sparse_with_diagonal(&s->sparse, m) != 0)
+        return -1;
+    s->J = SUNSparseMatrix(n, n, s->sparse.nnz, CSC_MAT, s->ctx);
     if (s->J == NULL)
         return -1;
     s->ls = SUNLinSol_KLU(s->x, s->J, s->ctx);
@@ -185,11 +218,12 @@ int dy_sundials_linear(dy_sundials *s, const dy_model *m, dy_linear_solver choic
     flag = choice == DY_LINEAR_KLU    ? create_klu(s, m, n)
            : choice == DY_LINEAR_BAND ? create_band(s, m, n)
                                       : create_dense(s, n);
-    if (flag == 0 && choice != DY_LINEAR_KLU && has_pattern(m)) {
+    if (flag == 0 && has_pattern(m)) {
         s->values = malloc((size_t)(m->jac_nnz > 0 ? m->jac_nnz : 1) * sizeof *s->values);
         flag = s->values == NULL ? -1 : 0;
     }
     rs->jac_values = s->values;
+    rs->sparse = choice == DY_LINEAR_KLU ? &s->sparse : NULL;
     return flag;
 }
 
@@ -208,24 +242,23 @@ const char *dy_linear_solver_name(const dy_sundials *s)
 }
 
 /* The pattern's column starts and rows into a sparse matrix, which the
- * solver zeroes (indices too) before it asks for a Jacobian. */
-static void sparse_pattern(const dy_model *m, SUNMatrix J)
+ * solver zeroes (indices too) before it asks for a Jacobian, and its
+ * structural zeros. */
+static void sparse_pattern(const dy_sparse_pattern *p, SUNMatrix J)
 {
+    sunindextype n = SUNSparseMatrix_Columns(J), k;
     sunindextype *start = SUNSparseMatrix_IndexPointers(J);
     sunindextype *rows = SUNSparseMatrix_IndexValues(J);
-    int k;
-    for (k = 0; k <= m->n_states; ++k)
-        start[k] = m->jac_column_start[k];
-    for (k = 0; k < m->jac_nnz; ++k)
-        rows[k] = m->jac_row[k];
+    sunrealtype *data = SUNSparseMatrix_Data(J);
+    memcpy(start, p->start, (size_t)(n + 1) * sizeof *start);
+    memcpy(rows, p->rows, (size_t)p->nnz * sizeof *rows);
+    for (k = 0; k < p->nnz; ++k)
+        data[k] = 0.0;
 }
 
 double *dy_jacobian_values(const dy_callbacks *rs, SUNMatrix J)
 {
-    if (SUNMatGetID(J) == SUNMATRIX_SPARSE) {
-        sparse_pattern(rs->m, J);
-        return SUNSparseMatrix_Data(J);
-    }
+    (void)J;
     return rs->jac_values;
 }
 
@@ -245,9 +278,12 @@ int dy_jacobian_store(dy_callbacks *rs, SUNMatrix J, double t)
 {
     const dy_model *m = rs->m;
     SUNMatrix_ID id = SUNMatGetID(J);
-    const double *v = id == SUNMATRIX_SPARSE ? SUNSparseMatrix_Data(J) : rs->jac_values;
+    const double *v = rs->jac_values;
+    sunrealtype *data = id == SUNMATRIX_SPARSE ? SUNSparseMatrix_Data(J) : NULL;
     int j, k;
-    if (id != SUNMATRIX_SPARSE)
+    if (id == SUNMATRIX_SPARSE)
+        sparse_pattern(rs->sparse, J);
+    else
         SUNMatZero(J);
     for (j = 0; j < m->n_states; ++j) {
         sunrealtype *column = id == SUNMATRIX_DENSE  ? SUNDenseMatrix_Column(J, j)
@@ -260,6 +296,8 @@ int dy_jacobian_store(dy_callbacks *rs, SUNMatrix J, double t)
                 column[m->jac_row[k]] = v[k];
             else if (id == SUNMATRIX_BAND)
                 SM_COLUMN_ELEMENT_B(column, m->jac_row[k], j) = v[k];
+            else
+                data[rs->sparse->slot[k]] = v[k];
         }
     }
     return 0;
@@ -268,6 +306,9 @@ int dy_jacobian_store(dy_callbacks *rs, SUNMatrix J, double t)
 void dy_sundials_free(dy_sundials *s)
 {
     free(s->values);
+    free(s->sparse.start);
+    free(s->sparse.rows);
+    free(s->sparse.slot);
     if (s->ls)
         SUNLinSolFree(s->ls);
     if (s->J)

@@ -24,6 +24,17 @@
 #error "dynco models use double: SUNDIALS must be built in double precision"
 #endif
 
+/* A sparse J's pattern: the model's nonzeros and every diagonal entry, a
+ * structural zero where the model has none. CVODE adds the identity to J at
+ * each linear setup; a diagonal missing from the pattern makes SUNDIALS
+ * rebuild the whole matrix there (88 % of a 5000-unknown run). */
+typedef struct {
+    sunindextype *start; /* [n_states + 1] column starts */
+    sunindextype *rows;  /* [nnz] ascending in each column */
+    int *slot;           /* [jac_nnz]: where the model's nonzero k goes */
+    sunindextype nnz;
+} dy_sparse_pattern;
+
 /* What the callbacks saw, for the failure report: the user data of both
  * integrators. */
 typedef struct {
@@ -33,25 +44,29 @@ typedef struct {
     int fault_row, fault_col; /* non-finite f[row] or J[row][col]; -1 none */
     double fault_time, fault_value;
     char message[DY_MESSAGE_SIZE]; /* the solver's last error message */
-    double *jac_values; /* [jac_nnz]: where a dense or band J's nonzeros are
-                         * written before they are scattered into J */
+    double *jac_values; /* [jac_nnz]: where J's nonzeros are written (pattern
+                         * order) before they are scattered into J */
+    const dy_sparse_pattern *sparse; /* J's pattern when sparse, else NULL */
 } dy_callbacks;
 
 /* The context, the unknowns x (n_states) and the Newton iteration's linear
- * solver: its matrix J and, for dense and band, the nonzeros' buffer. */
+ * solver: its matrix J, the nonzeros' buffer and, for KLU, J's pattern. */
 typedef struct {
     SUNContext ctx;
     N_Vector x;
     SUNMatrix J;
     SUNLinearSolver ls;
     double *values;
+    dy_sparse_pattern sparse;
 } dy_sundials;
 
 /* The automatic choice (dy_linear_choice): dense up to DY_DENSE_MAX_STATES
  * unknowns, without an analytic Jacobian, or when more than
- * DY_SPARSE_MAX_DENSITY of the entries are nonzero; above, band when the band
- * LU's storage (2 lower + upper + 1 diagonals) is at most DY_BAND_MAX_WIDTH of
- * the unknowns, else KLU when linked. Measured on the mass chain
+ * DY_SPARSE_MAX_DENSITY of the entries are nonzero; above, KLU when linked,
+ * else band when the band LU's storage (2 lower + upper + 1 diagonals) is at
+ * most DY_BAND_MAX_WIDTH of the unknowns. KLU is ahead of band even on the
+ * chain's narrow band (lower 3, upper 1) from 100 unknowns: the distributions'
+ * SUNDIALS, band LU included, is built unoptimised, SuiteSparse is not
  * (benchmarks/linear_solvers.py, benchmarks/README.md). */
 #define DY_DENSE_MAX_STATES 50
 #define DY_SPARSE_MAX_DENSITY 0.2
@@ -87,15 +102,15 @@ int dy_sundials_create(dy_sundials *s, int n, const double *x0);
  * DY_MATRIX_MAX_BYTES): 1, said on stderr with a hint, before any allocation. */
 int dy_linear_refused(const dy_model *m, dy_linear_solver choice);
 /* The matrix and linear solver for x as chosen (DY_LINEAR_AUTO: by
- * dy_linear_choice); 0 or -1. Sets rs->jac_values. */
+ * dy_linear_choice); 0 or -1. Sets rs->jac_values and rs->sparse. */
 int dy_sundials_linear(dy_sundials *s, const dy_model *m, dy_linear_solver choice,
                        dy_callbacks *rs);
 /* "dense", "band", "klu", or "none" (no Newton iteration). */
 const char *dy_linear_solver_name(const dy_sundials *s);
 /* The solver DY_LINEAR_AUTO picks for m. */
 dy_linear_solver dy_linear_choice(const dy_model *m);
-/* Where the model writes J's jac_nnz nonzeros (pattern order): J's own data
- * when sparse, else rs->jac_values. */
+/* Where the model writes J's jac_nnz nonzeros (pattern order):
+ * rs->jac_values. */
 double *dy_jacobian_values(const dy_callbacks *rs, SUNMatrix J);
 /* J from the values dy_jacobian_values gave; checks them: returns 0, or 1 at
  * a non-finite one (recorded; recoverable). */

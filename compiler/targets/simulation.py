@@ -17,8 +17,9 @@ from dynco.dsl.ir.solvers import LINEAR_SOLVERS
 from dynco.dsl.names import c_stem
 
 RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_cvode.c", "dy_arkode.c", "dy_ode.c", "dy_stepper.c",
-                   "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
-IDA_RUNTIME_SOURCES = ("dy_ida_main.c", "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
+                   "dy_events.c", "dy_sundials.c", "dy_nvector.c", "dy_driver.c", "dy_csv.c")
+IDA_RUNTIME_SOURCES = ("dy_ida_main.c", "dy_events.c", "dy_sundials.c", "dy_nvector.c",
+                       "dy_driver.c", "dy_csv.c")
 NEWTON_FRACTION = 0.01
 """The torn loops' Newton tolerances as a fraction of the integrator's (the driver sets
 them from --rtol and --atol with the same fraction, DY_NEWTON_FRACTION)."""

@@ -100,8 +100,10 @@ def test_dense_band_and_klu_give_the_trajectory_of_scipy(chain_executable, tmp_p
                                                               rel=0.03, abs=2), counter
 
 
-def test_auto_takes_band_for_the_banded_chain(chain_executable, tmp_path):
-    assert run_with(chain_executable, "auto", tmp_path)[1] == "band"
+def test_auto_takes_klu_for_the_banded_chain(chain_executable, tmp_path):
+    """KLU where linked, ahead of the band LU on a narrow band too (dy_sundials.h)."""
+    expected = "klu" if find_sundials().klu is not None else "band"
+    assert run_with(chain_executable, "auto", tmp_path)[1] == expected
 
 
 def test_auto_takes_klu_for_the_chain_not_banded(write_model, tmp_path):
@@ -185,3 +187,20 @@ def test_the_large_model_runs_sparse_in_little_memory(large_executable, tmp_path
         result = read_csv(tmp_path / "large.csv")
         np.testing.assert_allclose(result.first, np.exp(-result.time), rtol=1e-4)
         np.testing.assert_allclose(result["last"], np.exp(-3 * result.time), rtol=1e-4)
+
+
+def test_the_sparse_jacobian_holds_every_diagonal_entry(tmp_path):
+    """tests/c/sparse_pattern.c: KLU's J has the model's nonzeros in place and a structural
+    zero on every diagonal the model leaves out, so CVODE's I - gamma J stays in J's own
+    storage (a missing diagonal rebuilt the matrix at every linear setup: 88 % of a
+    5000-unknown run)."""
+    sundials = find_sundials()
+    if sundials.klu is None:
+        pytest.skip("SUNDIALS without KLU")
+    executable = tmp_path / "sparse_pattern"
+    subprocess.run([compiler(), *C_FLAGS, *sundials.compile_args(), f"-I{REPO / 'runtime_c'}",
+                    str(REPO / "tests" / "c" / "sparse_pattern.c"),
+                    str(runtime_library(RUNTIME_SOURCES, sundials)), *sundials.link_args(),
+                    "-o", str(executable)], check=True)
+    done = subprocess.run([str(executable)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout
