@@ -3,6 +3,12 @@
 The text must be UTF-8; tags are refused (model files are plain data, and PyYAML's
 constructors fail on tagged values of the wrong form); nesting, scalar sizes and the size
 of the tree with aliases expanded are bounded while composing, before anything reads it.
+
+libyaml's composer (PyYAML's C extension) reads a file when its tree is certainly the one
+the guarded pure-Python composer gives: no tag or byte-order mark, every character
+printable, libyaml's parse without error and every limit kept. Anything else is read again
+by the guarded composer, which says what is wrong; so the errors, and the tree, are the
+same either way. At 5000 equations the pure-Python composer took half of the reading.
 """
 from __future__ import annotations
 
@@ -58,6 +64,11 @@ def _text_loc(file: str, text: str, index: int) -> SourceLoc:
 
 
 def _compose(text: str, file: str) -> Node | None:
+    certain, root = _compose_quickly(text)
+    return root if certain else _compose_guarded(text, file)
+
+
+def _compose_guarded(text: str, file: str) -> Node | None:
     loader = None
     try:
         loader = _GuardedLoader(text, file)
@@ -76,12 +87,15 @@ def _compose(text: str, file: str) -> Node | None:
             loader.dispose()
 
 
+_RESOLVERS = {first: [(tag, regexp) for tag, regexp in resolvers if tag != _TIMESTAMP]
+              for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+"""SafeLoader's implicit types without timestamps: dates stay strings."""
+
+
 class _GuardedLoader(yaml.SafeLoader):
     """SafeLoader's composer with limits; dates stay strings instead of timestamps."""
 
-    yaml_implicit_resolvers = {
-        first: [(tag, regexp) for tag, regexp in resolvers if tag != _TIMESTAMP]
-        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    yaml_implicit_resolvers = _RESOLVERS
 
     def __init__(self, text: str, file: str) -> None:
         super().__init__(text)
@@ -135,3 +149,55 @@ class _GuardedLoader(yaml.SafeLoader):
                              self.loc(node), "write the values out instead of multiplying "
                              "them with anchors (&) and aliases (*)")
         self.sizes[id(node)] = size
+
+
+_LIBYAML = getattr(yaml, "CSafeLoader", None) if yaml.__with_libyaml__ else None
+
+
+def _compose_quickly(text: str) -> tuple[bool, Node | None]:
+    """(True, libyaml's tree) when it is certainly the guarded composer's, else (False,
+    None)."""
+    if _LIBYAML is None or "!" in text or text.startswith("\ufeff") or \
+            yaml.reader.Reader.NON_PRINTABLE.search(text):
+        return False, None
+    loader = _LIBYAML(text)
+    loader.yaml_implicit_resolvers = _RESOLVERS
+    try:
+        root = loader.get_single_node()
+    except yaml.YAMLError:
+        return False, None
+    finally:
+        loader.dispose()
+    return (True, root) if root is None or _Weigher().keeps_limits(root, 0) else (False, None)
+
+
+class _Weigher:
+    """The guarded composer's limits checked on a composed tree, each shared (aliased) node
+    weighed once; plain scalars' style made None, as the pure-Python composer leaves it."""
+
+    def __init__(self) -> None:
+        self.sizes: dict[int, int] = {}
+        self.open: set[int] = set()
+
+    def keeps_limits(self, node: Node, depth: int) -> bool:
+        key = id(node)
+        if depth >= MAX_NESTING or key in self.open:  # too deep, or an alias inside itself
+            return False
+        if key in self.sizes:
+            return True
+        if isinstance(node, ScalarNode):
+            if len(node.value) > MAX_SCALAR_CHARS or \
+                    node.tag in _NUMBER_TAGS and len(node.value) > MAX_NUMBER_CHARS:
+                return False
+            node.style = node.style or None
+            size = len(node.value) + 1
+        else:
+            children = node.value if isinstance(node, SequenceNode) else \
+                [item for pair in node.value for item in pair]
+            self.open.add(key)
+            if not all(self.keeps_limits(child, depth + 1) for child in children):
+                return False
+            self.open.discard(key)
+            size = 1 + sum(self.sizes[id(child)] for child in children)
+        self.sizes[key] = size
+        return size <= MAX_EXPANDED_SIZE
