@@ -171,12 +171,15 @@ def _condition(value: sympy.Basic) -> sympy.Basic:
     return value if isinstance(value, _LOGICAL) else sympy.Ne(value, 0)
 
 
+# Add(a, b, evaluate=False) is Add._from_args((a, b)) after sympifying its arguments and
+# looking the call up in sympy's cache: half of reading the algorithm back at 5000
+# equations, for arguments that are sympy expressions already.
 def _add(a, b):
-    return sympy.Add(a, b, evaluate=False)
+    return sympy.Add._from_args((a, b))
 
 
 def _mul(a, b):
-    return sympy.Mul(a, b, evaluate=False)
+    return sympy.Mul._from_args((a, b))
 
 
 def _pow(a, b):
@@ -221,18 +224,16 @@ class _Algorithm:
     def __init__(self, function: casadi.Function, leaves: list[sympy.Symbol]):
         self.function = function
         self.leaves = leaves
+        self.instructions = [(k, function.instruction_id(k), function.instruction_input(k),
+                              function.instruction_output(k))
+                             for k in range(function.n_instructions())]
         self.uses = self._count_uses()
-
-    def _instructions(self):
-        f = self.function
-        for k in range(f.n_instructions()):
-            yield k, f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
 
     def _count_uses(self) -> Counter:
         """How many instructions read each instruction's result."""
         producer: dict[int, int] = {}
         uses: Counter = Counter()
-        for k, op, inputs, outputs in self._instructions():
+        for k, op, inputs, outputs in self.instructions:
             if op != casadi.OP_INPUT:
                 uses.update(producer[w] for w in (inputs[:1] if op == casadi.OP_OUTPUT
                                                   else inputs))
@@ -244,7 +245,7 @@ class _Algorithm:
         work: dict[int, sympy.Basic] = {}
         temporaries: list[tuple[sympy.Symbol, sympy.Expr]] = []
         results: list[tuple[int, sympy.Expr]] = []
-        for k, op, inputs, outputs in self._instructions():
+        for k, op, inputs, outputs in self.instructions:
             if op == casadi.OP_OUTPUT:
                 results.append((slots[outputs[1]], _number(work[inputs[0]])))
                 continue
