@@ -251,7 +251,7 @@ class _Algorithm:
                 continue
             value = self._value(k, op, inputs, work)
             if self.uses[k] > 1 and not value.is_Atom and not isinstance(value, _LOGICAL):
-                temp = sympy.Symbol(f"dy_t{len(temporaries)}", real=True)
+                temp = _temporary(len(temporaries))
                 temporaries.append((temp, value))
                 value = temp
             work[outputs[0]] = value
@@ -269,6 +269,16 @@ class _Algorithm:
         if op in _ARITHMETIC:
             return _ARITHMETIC[op](*[_number(a) for a in args])
         raise ValueError(f"CasADi operation {op} has no C in dynco")
+
+
+_TEMPORARIES: list[sympy.Symbol] = []
+"""dy_t0, dy_t1, ...: made once for every block (a real Symbol costs 70 us to make)."""
+
+
+def _temporary(k: int) -> sympy.Symbol:
+    while len(_TEMPORARIES) <= k:
+        _TEMPORARIES.append(sympy.Symbol(f"dy_t{len(_TEMPORARIES)}", real=True))
+    return _TEMPORARIES[k]
 
 
 def _constant(value: float) -> sympy.Number:
