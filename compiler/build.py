@@ -40,7 +40,7 @@ LIBRARY_FLAGS = ("-shared", *PIC_FLAGS, "-Wl,-Bsymbolic")
 its own symbols (dy_main_model, ...) inside it when several models' libraries are loaded."""
 RUNTIME_HEADERS = ("dy_model.h", "dy_csv.h", "dy_dense.h", "dy_costs.h", "dy_newton.h",
                    "dy_driver.h", "dy_sundials.h", "dy_ode.h", "dy_library.h", "dy_events.h",
-                   "dy_noise.h", "dy_table.h")
+                   "dy_noise.h", "dy_table.h", "dy_delay.h", "dy_delays.h")
 
 
 @dataclass(frozen=True)

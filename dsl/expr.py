@@ -46,6 +46,9 @@ lookup = sympy.Function("lookup", real=True)
 """lookup(table, x) or lookup(table, x, y): a table of the model's `tables:` section at a
 point; features/tables/flatten.py replaces it by the interpolation (dsl/tables.py)."""
 """pre(x): the value of x just before an event (features/events: only in `set:`)."""
+delay = sympy.Function("delay", real=True)
+"""delay(e, T) or delay(e, T, T_max): e at time - T, T a positive constant (parameters and
+numbers); features/delays/flatten.py replaces it by the read of a history buffer."""
 
 
 class noevent(sympy.Function):
@@ -103,13 +106,13 @@ _FUNCTIONS: dict[str, _Function] = {
     "floor": _Function(sympy.floor, 1),
     "ceil": _Function(sympy.ceiling, 1),
 }
-_CALLABLE = frozenset(_FUNCTIONS) | {"if_else", "der", "pre", "noevent", "lookup"}
+_CALLABLE = frozenset(_FUNCTIONS) | {"if_else", "der", "pre", "noevent", "lookup", "delay"}
 RESERVED_NAMES = _CALLABLE | {"pi", "time"}
 
 _HINT = (
     "expressions may use only numbers, variable names (such as plant.y), + - * / ^, "
     "parentheses, comparisons < <= > >= == !=, and/or/not, pi, time, der(x), "
-    "if_else(condition, a, b), noevent(e), lookup(table, x[, y]) and the functions " + ", ".join(sorted(_FUNCTIONS))
+    "if_else(condition, a, b), noevent(e), lookup(table, x[, y]), delay(e, T[, T_max]) and the functions " + ", ".join(sorted(_FUNCTIONS))
 )
 _CONDITION_HINT = "use if_else(condition, a, b) to choose between two values"
 
@@ -638,6 +641,9 @@ class _Builder:
             return self.choice(node, depth)
         if name == "lookup":
             return self.table_lookup(node, depth)
+        if name == "delay":
+            self.check_arity(node, "delay", 2, 3)
+            return self.build(node, delay, *(self.number(arg, depth + 1) for arg in node.args))
         if name == "noevent":
             self.check_arity(node, "noevent", 1, 1)
             return self.build(node, noevent, self.number(node.args[0], depth + 1))

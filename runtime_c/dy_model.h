@@ -208,6 +208,17 @@ typedef struct dy_model {
      * (dy_driver.h): 0 automatic, 1 dense, 2 band, 3 sparse KLU; --linear-solver
      * overrides it */
     int linear_solver;
+
+    /* Transport delays (dy_delay.h): n_delays lines whose histories rhs and
+     * columns read; delay_record appends every line's input at (t, x) (0, or -1:
+     * out of memory), delay_times gives each line's T, then its T_max
+     * ([2 n_delays]), delay_texts the calls as written. n_delays 0: the rest
+     * unused. */
+    int n_delays;
+    struct dy_delay *delays;          /* [n_delays]                          */
+    int (*delay_record)(double t, const double *x, const double *p, const double *d);
+    void (*delay_times)(const double *p, double *times);
+    const char *const *delay_texts;   /* [n_delays]                          */
 } dy_model;
 
 /* Defined by the generated <m>_model.c. */

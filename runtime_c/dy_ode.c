@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dy_delays.h"
 #include "dy_events.h"
 #include "dy_ode.h"
 
@@ -178,6 +179,7 @@ static int create_stepper(ode_run *r, int method, double t)
                  : dy_cvode_create(&r->stepper, r->m, r->o, method, &r->rs, t, r->x);
     if (status == 0 && r->o->method == DY_METHOD_AUTO && method != DY_METHOD_BDF)
         r->stepper.check_steps = AUTO_CHECK_STEPS;
+    r->stepper.recording = r->m->n_delays > 0 ? &r->rs : NULL;
     r->s = &r->stepper;
     r->x = NV_DATA_S(r->stepper.c.x);
     r->last_count = r->since_check = 0;
@@ -294,6 +296,10 @@ static int restart(ode_run *r, double t, const char *what)
         r->earlier_steps += count;
         ++r->restarts;
     }
+    if (r->m->n_delays > 0 && r->m->delay_record(t, r->x, r->rs.p, r->rs.d) != 0) {
+        fputs("dynco: out of memory\n", dy_messages());
+        return DY_EXIT_IO;
+    }
     if (r->s == NULL || r->s->ops->reset(r->s->mem, t, r->s->c.x) == 0)
         return 0;
     fprintf(dy_messages(), "dynco: re-initialising %s at the %s t = %.9g failed%s%s\n",
@@ -347,13 +353,15 @@ static int advance_through_events(ode_run *r, dy_events *ev, double *tcur,
 static int ode_run_open(ode_run *r, const dy_model *m, const dy_options *o, double *p,
                         dy_run *run)
 {
+    int status;
     memset(r, 0, sizeof *r);
     r->m = m;
     r->o = o;
     r->x = run->x0;
     dy_callbacks_init(&r->rs, m, p, run->d);
-    if (m->n_states == 0)
-        return 0;
+    status = dy_delays_start(m, 0.0, r->x, p, run->d);
+    if (status != 0 || m->n_states == 0)
+        return status;
     r->work = malloc(4 * (size_t)m->n_states * sizeof *r->work);
     if (r->work == NULL) {
         fputs("dynco: out of memory\n", dy_messages());
@@ -379,6 +387,7 @@ static void ode_run_close(ode_run *r)
     }
     if (r->stepper.ops != NULL)
         r->stepper.ops->free(&r->stepper);
+    dy_delays_free(r->m);
     free(r->work);
 }
 

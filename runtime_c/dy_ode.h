@@ -62,6 +62,9 @@ struct dy_stepper {
     int method; /* dy_method (dy_model.h) */
     /* > 0: advance returns DY_STEP_CHECK after this many steps in one call */
     long check_steps;
+    /* non-NULL: the model has delay lines (dy_delays.h), every step is
+     * recorded; the callbacks' model, parameters and discrete states */
+    const dy_callbacks *recording;
 };
 
 /* CVODE BDF or Adams, and ARKODE ERK (order o->erk_order), from x0 at t0;

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "dy_delays.h"
 #include "dy_events.h"
 #include "dy_ode.h"
 
@@ -53,6 +54,8 @@ int dy_ode_step_to(dy_stepper *s, double t, double stop, double *tret)
     const dy_stepper_ops *ops = s->ops;
     sunrealtype reached = *tret;
     int flag;
+    if (s->recording != NULL)
+        return dy_delays_step_to(s, t, stop, tret);
     ops->set_min_step(s->mem, DY_MIN_STEP_ULPS * DBL_EPSILON * fabs(*tret));
     ops->set_stop_time(s->mem, stop);
     ops->set_max_steps(s->mem, s->check_steps > 0 ? s->check_steps : DY_MAX_STEPS_PER_OUTPUT);

@@ -11,6 +11,7 @@ from dynco.compiler.ir.flat import FlatParameter, FlatState
 from dynco.compiler.ir.layout import Layout
 from dynco.compiler.ir.linear_system import CHOLESKY, LinearSystem
 from dynco.compiler.ir.system import DiscreteSchedule, TornBlock
+from dynco.features.delays.ir import DelayLine
 from dynco.features.events.ir import LocatedEvent
 from dynco.dsl.ir import model as ir
 from dynco.dsl.source import SourceLoc
@@ -67,6 +68,18 @@ class EventCode:
     """Slot k: the instant of time event k, from p and d (state events have none)."""
     actions: list[CodeBlock]
     """Per event, slot j: the new value of its j-th assignment's target (pre() inside)."""
+
+
+@dataclass
+class DelayCode:
+    """The delay lines' code (features/delays): what each records after a step, from the
+    current t, x, p (and d), and how far back each reads."""
+
+    lines: list[DelayLine]
+    inputs: CodeBlock
+    """Slot k: the input of line k."""
+    times: CodeBlock
+    """Slot k: T of line k; slot n + k: its T_max (T where none is written); from p."""
 
 
 @dataclass
@@ -199,3 +212,4 @@ class DerivedModel:
     jacobian_pattern: JacobianPattern | None = None
     """Where `jacobian` writes, by compressed sparse columns (None: no analytic Jacobian,
     or a DAE, whose pattern is `implicit.pattern`)."""
+    delays: DelayCode | None = None

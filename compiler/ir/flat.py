@@ -8,6 +8,7 @@ import sympy
 from dynco.compiler.ir.linear_system import LinearSystem
 from dynco.dsl.ir import model as ir
 from dynco.dsl.source import SourceLoc
+from dynco.features.delays.ir import DelayLine
 from dynco.features.events.ir import EventsIR, LocatedEvent
 from dynco.features.multibody.ir import MultibodyIR
 
@@ -81,6 +82,8 @@ class FlatModel:
     phase, features/events/phase.py, turns them into indicators and actions)."""
     located_events: list[LocatedEvent] = field(default_factory=list)
     """One per event, in declaration order (from the events phase)."""
+    delays: list[DelayLine] = field(default_factory=list)
+    """Every delay() call, replaced by the read of its line (features/delays/flatten.py)."""
     parts: dict[str, tuple[SourceLoc, str]] = field(default_factory=dict)
     """Per top-level component: the line that instantiates it, and its model's file (for
     an error inside a library part, located at the user's line)."""

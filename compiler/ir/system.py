@@ -15,6 +15,7 @@ from dynco.compiler.ir.linear_system import LinearSystem
 from dynco.dsl.expr import symbol
 from dynco.dsl.ir import model as ir
 from dynco.dsl.source import DyncoWarning, SourceLoc
+from dynco.features.delays.ir import DelayLine
 from dynco.features.events.ir import DiscreteVariable, LocatedEvent
 
 
@@ -123,6 +124,8 @@ class OdeSystem:
     aliases: dict[str, sympy.Expr] = field(default_factory=dict)
     """Recorded variables eliminated as aliases: each is plus or minus another symbol, or 0."""
     locations: dict[sympy.Symbol, SourceLoc] = field(default_factory=dict)
+    delays: list[DelayLine] = field(default_factory=list)
+    """The delay lines (features/delays): their inputs are variables of the system."""
     """Where the equation (or definition) that determines each unknown is written, for
     messages that name an equation (the switches' events)."""
 

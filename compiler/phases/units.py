@@ -19,6 +19,7 @@ import sympy
 
 from dynco.compiler.cache import complete_folder
 from dynco.compiler.ir.flat import FlatModel
+from dynco.dsl.delays import delayed, input_name
 from dynco.dsl.expr import TIME, der, noevent, pre, symbol
 from dynco.dsl.source import DyncoError, SourceLoc, text_loc
 from dynco.dsl.unit_grammar import canonical_unit, unit_names, where_in
@@ -61,6 +62,7 @@ def check_units(flat: FlatModel) -> FlatModel:
                              for clock in flat.discrete],
                    events=replace(flat.events, variables=_in_si(flat.events.variables, dims)))
     checker = _Checker(dims)
+    _check_delays(checker, flat)
     for eq in flat.equations:
         checker.equal(eq.lhs, eq.rhs, f"equation `{eq.text}`", eq.loc)
     for name, var in flat.variables.items():
@@ -79,6 +81,23 @@ def check_units(flat: FlatModel) -> FlatModel:
             checker.equal(symbol(name), par.value, f"the value of {name}",
                           par.loc)
     return flat
+
+
+def _check_delays(checker: "_Checker", flat: FlatModel) -> None:
+    """A delay's time in seconds; its read (delayed) in its input's unit, which a line's
+    input variable takes from its expression (lines in order: inner ones first)."""
+    for line in flat.delays:
+        checker.require(line.time, checker.dims[TIME.name], f"the delay time of {line.text}",
+                        flat.variables[line.input].loc)
+        if line.max_time is not None:
+            checker.require(line.max_time, checker.dims[TIME.name],
+                            f"the maximum delay of {line.text}", flat.variables[line.input].loc)
+        try:
+            dim = checker.dim(flat.variables[line.input].expr)
+        except (_Mismatch, ValueError, TypeError):
+            continue  # reported with the input's definition below
+        if dim is not FREE:
+            checker.dims[line.input] = dim
 
 
 def _check_events(checker: "_Checker", flat: FlatModel) -> None:
@@ -311,6 +330,8 @@ class _Checker:
             return DIMENSIONLESS
         if isinstance(expr, _SAME_DIM_FUNCS):
             return self.same(expr.args)
+        if isinstance(expr, delayed):
+            return self.dims.get(input_name(int(expr.args[0])), FREE)
         if isinstance(expr, sympy.atan2):
             self.same(expr.args)
             return DIMENSIONLESS

@@ -62,6 +62,16 @@ class CPrinter(C99CodePrinter):
         call = f"dy_noise({self._print(t)}, {self._print(seed)}, {band}, {self._print(n)})"
         return f"((float){call})" if self.real == "float" else call
 
+    delay_lines = "delay_lines"
+    """The C array of the delay lines (runtime_c/dy_delay.h) as the target's functions
+    reach it."""
+
+    def _print_delayed(self, expr):
+        """Delay line k at t - T (dsl/delays.py), interpolated in double."""
+        line, time = (self._print(arg) for arg in expr.args)
+        call = f"dy_delay_read({self.delay_lines}, {line}, t - ({time}))"
+        return f"((float){call})" if self.real == "float" else call
+
     def _print_table1(self, expr):
         return self._table_call("dy_table1", expr)
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 import jinja2
 import sympy
 
-from dynco.compiler.ir.code import CodeBlock, DerivedModel, JacobianPattern
+from dynco.compiler.ir.code import CodeBlock, DelayCode, DerivedModel, JacobianPattern
 from dynco.compiler.ir.layout import (DAE_DERIVATIVE, DERIVATIVE, DISCRETE, INPUT, PARAMETER,
                                       RECORDED, STATE, WORK, Layout, Slot)
 from dynco.compiler.targets.c_printer import Access, CPrinter
@@ -17,7 +17,7 @@ from dynco.dsl.ir.solvers import LINEAR_SOLVERS
 from dynco.dsl.names import c_stem
 
 RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_cvode.c", "dy_arkode.c", "dy_ode.c", "dy_stepper.c",
-                   "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
+                   "dy_delays.c", "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
 IDA_RUNTIME_SOURCES = ("dy_ida_main.c", "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
 NEWTON_FRACTION = 0.01
 """The torn loops' Newton tolerances as a fraction of the integrator's (the driver sets
@@ -64,6 +64,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
     stem = c_stem(model.name)
     layout = model.layout
     printer = CPrinter(layout, _access(layout))
+    printer.delay_lines = f"{stem}_delay_lines"
     hybrid = bool(layout.count(DISCRETE)) or model.events is not None  # functions read d
     named = layout.names[PARAMETER] + layout.names[INPUT]
     slots = {name: slot for slot, name in enumerate(named)}
@@ -112,6 +113,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
         references=reference_enumerators(layout, lambda slot: True),
         variables=_variables(model),
         events=None if model.events is None else event_context(model, printer),
+        delays=None if model.delays is None else delay_context(model.delays, printer),
     )
     context["parts"] = _parts(model, context)
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
@@ -120,6 +122,12 @@ def generate(model: DerivedModel) -> GeneratedCode:
     for name, (block, out) in context["parts"].items():
         files[f"{stem}_{name}.c"] = part.render(context, part=name, block=block, out=out)
     return GeneratedCode(stem, files, IDA_RUNTIME_SOURCES if model.implicit else RUNTIME_SOURCES)
+
+
+def delay_context(delays: DelayCode, printer: CPrinter) -> dict:
+    """The delay lines' inputs and times printed (both targets)."""
+    return dict(n=len(delays.lines), texts=[line.text for line in delays.lines],
+                inputs=printer.block(delays.inputs), times=printer.block(delays.times))
 
 
 generate.locates_events = True

@@ -10,6 +10,7 @@ from dynco.dsl.names import check_identifier, check_model_name, check_new_name
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate.analysis import validate_analysis_sections
 from dynco.features.blocks.validate import validate_blocks
+from dynco.features.delays.validate import check_delays
 from dynco.features.noise.validate import validate_noise
 from dynco.features.tables.validate import check_lookups, validate_tables
 from dynco.features.events.validate import validate_events
@@ -151,6 +152,7 @@ class _Validator:
                              "pre(x) is the value just before an event: use it in an "
                              "event's `set:` only")
         check_lookups(model, expr, loc, what)
+        check_delays(model, expr, loc, what)
         for name in sorted(names_in(expr)):
             kind = member_kind(model, name)
             if kind is None or kind in ("component", "port"):

@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import sympy
 
-from dynco.compiler.ir.code import CodeBlock, DerivedModel, EventCode
+from dynco.compiler.ir.code import CodeBlock, DelayCode, DerivedModel, EventCode
 from dynco.compiler.ir.system import ExplicitBlock, OdeSystem
 from dynco.compiler.phases.derive.cse import shared_subexpressions
 from dynco.compiler.phases.derive.layout import storage_layout
@@ -23,6 +23,7 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
     `switching`: moving switches at located events (derive/switching.py), for a target
     that locates events (elsewhere they are evaluated directly)."""
     recorded = recorded_columns(ode)
+    _refuse_delays_with_solves(ode)
     if ode.implicit is not None:
         return _residual_model(ode, recorded, switching)
     ode = without_unused_assignments(ode, [e for _, e in recorded])
@@ -60,7 +61,31 @@ def derive(ode: OdeSystem, switching: bool = False) -> DerivedModel:
         program=program, analytic_jacobian=analytic, column_units=column_units(ode, recorded),
         jacobian_pattern=(pattern_of(len(ode.states), [slot for slot, _ in jacobian.results])
                           if analytic else None),
+        delays=_delay_code(ode, values, recorded),
         **_discrete_blocks(ode, program, values, switches, indicators))
+
+
+def _refuse_delays_with_solves(ode: OdeSystem) -> None:
+    if ode.delays and (ode.implicit is not None or ode.linear_systems or ode.torn_blocks):
+        raise DyncoError(f"{ode.name} uses {ode.delays[0].text} and is solved as a DAE or "
+                         "solves linear systems or nonlinear loops numerically, which the "
+                         "targets cannot combine with delays yet", ode.loc,
+                         "keep delay() to explicit ODE models (no `solver: ida`, multibody "
+                         "or algebraic loops)")
+
+
+def _delay_code(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr],
+                recorded: list[tuple[str, sympy.Expr]]) -> DelayCode | None:
+    """Each line's input as its recorded column computes it, and its times."""
+    if not ode.delays:
+        return None
+    column = dict(recorded)
+    inputs = [column[line.input].xreplace(values) for line in ode.delays]
+    times = [line.time for line in ode.delays]
+    times += [line.max_time if line.max_time is not None else line.time
+              for line in ode.delays]
+    return DelayCode(list(ode.delays), shared_subexpressions(list(enumerate(inputs))),
+                     shared_subexpressions(list(enumerate(times))))
 
 
 def _residual_model(ode: OdeSystem, recorded: list[tuple[str, sympy.Expr]],
@@ -87,7 +112,7 @@ CASADI_STATES = 50
 def uses_casadi(ode: OdeSystem) -> bool:
     """Whether `ode` derives through CasADi: large, an ODE by substitution (no numerical
     solves), without discrete parts (switches at events it takes)."""
-    return (len(ode.states) >= CASADI_STATES and ode.implicit is None
+    return (len(ode.states) >= CASADI_STATES and ode.implicit is None and not ode.delays
             and not ode.linear_systems and not ode.torn_blocks and ode.discrete is None
             and not ode.discrete_variables and not ode.events)
 

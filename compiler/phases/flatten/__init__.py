@@ -9,6 +9,7 @@ import sympy
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
+from dynco.features.delays.flatten import with_delays
 from dynco.features.noise.flatten import lower_noise
 from dynco.features.tables.flatten import add_table_scales, with_tables
 from dynco.dsl.expr import names_in, symbol
@@ -23,7 +24,7 @@ def flatten(model: ir.ModelIR) -> FlatModel:
     """Expand components into one namespace; top-level inputs become free parameters."""
     flat = FlatModel(model.name, model.doc, model.loc, experiment=model.experiment)
     _Flattener(flat).add(model, prefix="", connected={}, overrides=({}, {}))
-    tabulated = with_tables(lambda expr: expr, model.tables)
+    tabulated = with_delays(with_tables(lambda expr: expr, model.tables), flat, model.loc)
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
         flat.outputs[name] = FlatOutput(name, tabulated(expr), out.unit, out.loc)
@@ -58,7 +59,7 @@ class _Flattener:
             connected: dict[str, tuple[sympy.Expr, ir.Connection]],
             overrides: tuple[dict[str, sympy.Expr], dict[str, sympy.Expr]]) -> None:
         """Add `model` under `prefix`; `connected` and `overrides` are already renamed."""
-        rename = with_tables(_renamer(prefix), model.tables)
+        rename = with_delays(with_tables(_renamer(prefix), model.tables), self.flat, model.loc)
         add_table_scales(self.flat, model.tables, prefix)
         param_values, start_values = overrides
         for name, par in model.parameters.items():

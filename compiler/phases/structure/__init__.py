@@ -154,7 +154,7 @@ def _explicit(flat: FlatModel, residuals, unknowns: dict[sympy.Symbol, str],
         discrete=schedule(flat), discrete_variables=list(flat.events.variables.values()),
         events=flat.located_events, units=recording.units, aliases=recording.aliases,
         warnings=_overridden_starts(flat, blocks, differential, demoted),
-        locations={sym: node.loc for sym, node in nodes.items()})
+        locations={sym: node.loc for sym, node in nodes.items()}, delays=flat.delays)
 
 
 def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Recording
@@ -183,7 +183,7 @@ def _implicit(flat: FlatModel, reduced: Reduced, definitions, recording: _Record
         flat.name, flat.doc, flat.loc, list(flat.states.values()), _order_parameters(flat),
         [], [], outputs=[(n, out.expr) for n, out in flat.outputs.items()],
         variables=recording.variables, experiment=flat.experiment, units=recording.units,
-        aliases=recording.aliases, discrete=schedule(flat),
+        aliases=recording.aliases, discrete=schedule(flat), delays=flat.delays,
         discrete_variables=list(flat.events.variables.values()), events=flat.located_events,
         implicit=ImplicitSystem(unknowns, derivatives, residuals, guesses, declared, expanded,
                                 reduced.differentiated > 0))

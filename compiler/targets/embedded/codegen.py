@@ -7,6 +7,7 @@ dy_dense.h, compiled into `<m>.c` in the model's precision.
 """
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -24,7 +25,7 @@ from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
 RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h", "dy_noise.h",
-                   "dy_table.h")
+                   "dy_table.h", "dy_delay.h")
 _CLOCK_OPERATIONS = Counter(mul=1)
 """The step's own time update, `(real)s->tick * DT` (the template's text, not an IR
 expression)."""
@@ -174,6 +175,7 @@ class _Generator:
         self.implicit = self._implicit_states()
         self.discrete = model.discrete.states if model.discrete is not None else []
         self.printer = CPrinter(model.layout, _ACCESS, options.real)
+        self.printer.delay_lines = "s->delay_lines"
         self._check_parameters_independent_of_inputs()
 
     def _implicit_states(self) -> list[int]:
@@ -257,6 +259,7 @@ class _Generator:
             newton_steps_counted=NEWTON_STEPS_COUNTED, **self._newton_tolerances(),
             newton_tolerances=f"{upper}_NEWTON_RTOL, {upper}_NEWTON_ATOL",
             newton_steps=f"{upper}_NEWTON_STEPS", records_time=False,
+            delays=self._delays_context(),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -279,6 +282,27 @@ class _Generator:
                             input_names=[p.name for p in self.inputs],
                             output_names=list(self.output_names),
                             outputs_evaluate=outputs["evaluate"])
+
+    def _delays_context(self) -> dict | None:
+        """The delay lines: each line's history of the last T_max (its default value)
+        in a ring of fixed length in the state struct, one sample per step."""
+        delays = self.model.delays
+        if delays is None:
+            return None
+        n = len(delays.lines)
+        values = parameter_values(self.model)
+        times = [float(e.xreplace(values)) for _, e in delays.times.results]
+        dt = float(self.options.dt)
+        for line, time, most in zip(delays.lines, times[:n], times[n:]):
+            if time < dt * (1 - 1e-12):
+                raise DyncoError(f"{line.text} in {self.model.name}: the delay {time:g} s is "
+                                 f"shorter than the step dt = {dt:g} s", self.model.loc,
+                                 "the embedded loop reads delays from the steps already "
+                                 "taken: choose a --dt no longer than the shortest delay")
+        length = max(math.ceil(most / dt * (1 + 1e-12)) for most in times[n:]) + 4
+        return dict(n=n, length=length,
+                    inputs=self.block(delays.inputs, "v[{slot}]"),
+                    times=self.block(delays.times, "times[{slot}]"))
 
     def _holds(self, slot) -> bool:
         """What the loop's structs hold: states, parameters, inputs, discrete states and
@@ -384,6 +408,14 @@ _ACCESS: Access = {
     DISCRETE: ("d", lambda s: f"d[{s.index}]"), WORK: ("v", lambda s: f"v[{s.index}]")}
 """Parameters in p, discrete states in d (both in the caller's state struct), inputs in
 the struct u by name."""
+
+
+def parameter_values(model: DerivedModel) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every parameter's default value as a number, the dependent ones computed in order."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in model.parameters:
+        values[symbol(par.name)] = sympy.Float(float(par.value.xreplace(values)))
+    return values
 
 
 def _offsets(sizes: list[int]) -> list[int]:

@@ -11,8 +11,8 @@ from dynco.compiler.targets.fmu.description import CS, ME, fmi2_description, \
 from dynco.compiler.targets.simulation import generate
 from dynco.dsl.source import DyncoError
 
-FMU_RUNTIME = ("dy_fmu.c", "dy_fmu_cvode.c", "dy_cvode.c", "dy_stepper.c", "dy_events.c",
-               "dy_sundials.c", "dy_driver.c", "dy_csv.c")
+FMU_RUNTIME = ("dy_fmu.c", "dy_fmu_cvode.c", "dy_cvode.c", "dy_stepper.c", "dy_delays.c",
+               "dy_events.c", "dy_sundials.c", "dy_driver.c", "dy_csv.c")
 FMI_FUNCTIONS = {2: "dy_fmi2.c", 3: "dy_fmi3.c"}
 FMU_HEADERS = ("dy_fmu.h",)
 """What an FMU's library holds beyond the model's files and RUNTIME_HEADERS."""
