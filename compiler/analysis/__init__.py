@@ -103,6 +103,11 @@ def analyse(products: Products, request: AnalysisRequest) -> AnalysisReport:
         raise DyncoError(f"{products.system.name} is a DAE simulated by IDA; the analyses "
                          "work on explicit ODEs", products.system.loc,
                          "analyse an ODE form of the model (e.g. in minimal coordinates)")
+    if products.system.delays:
+        raise DyncoError(f"{products.system.name} uses {products.system.delays[0].text}; the "
+                         "analyses evaluate the right-hand side without a history",
+                         products.system.loc, "simulate it, or analyse the model with the "
+                         "delay replaced by its argument (or a Pade approximation)")
     loop = closed_loop(products, request.overrides)
     report = AnalysisReport(loop)
     if request.linearise or request.stability_parameter or request.auto_lyapunov or request.frf:

@@ -3,6 +3,7 @@ variable of its own (the delay line's input, which the targets record after each
 and the call the read delayed(k, T) of line k (dsl/delays.py)."""
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Callable
 
 import sympy
@@ -36,3 +37,19 @@ def _line(flat: FlatModel, call: sympy.Expr, loc: SourceLoc) -> sympy.Expr:
                                  str(call).replace("**", "^")))
     return delayed(sympy.Integer(index), time)
 
+
+
+def locate_inputs(flat: FlatModel) -> None:
+    """Each line's input where its first reader is written (an equation, a variable or an
+    output), for the messages about it."""
+    readers = [(eq.lhs - eq.rhs, eq.loc) for eq in flat.equations]
+    readers += [(item.expr, item.loc) for item in (*flat.variables.values(),
+                                                   *flat.outputs.values())
+                if item.expr is not None]
+    located: set[str] = set()
+    for expr, loc in readers:
+        for call in expr.atoms(delayed):
+            name = input_name(int(call.args[0]))
+            if name not in located:
+                located.add(name)
+                flat.variables[name] = replace(flat.variables[name], loc=loc)

@@ -16,3 +16,8 @@ class DelayLine:
     """T_max as written (the history the embedded loop keeps); None: T."""
     text: str
     """The call as written, for the runtime's messages."""
+
+    @property
+    def longest(self) -> sympy.Expr:
+        """The longest delay the line's history must cover: T_max, else T."""
+        return self.time if self.max_time is None else self.max_time

@@ -22,7 +22,7 @@ def check_delays(model: ModelIR, expr: sympy.Basic, loc: SourceLoc, what: str) -
             if value is not None and value <= 0:
                 raise DyncoError(f"the delay time {time} of {_shown(call)} in {what} is "
                                  f"{value:g}; it must be positive", loc, _HINT)
-        if len(values) == 3 and None not in values and values[1] > values[0]:
+        if len(values) == 2 and None not in values and values[0] > values[1]:
             raise DyncoError(f"{_shown(call)} in {what}: the delay {values[0]:g} exceeds "
                              f"the maximum delay {values[1]:g}", loc,
                              "the third argument bounds the delay: make it at least T")

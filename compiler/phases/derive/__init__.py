@@ -82,8 +82,7 @@ def _delay_code(ode: OdeSystem, values: dict[sympy.Symbol, sympy.Expr],
     column = dict(recorded)
     inputs = [column[line.input].xreplace(values) for line in ode.delays]
     times = [line.time for line in ode.delays]
-    times += [line.max_time if line.max_time is not None else line.time
-              for line in ode.delays]
+    times += [line.longest for line in ode.delays]
     return DelayCode(list(ode.delays), shared_subexpressions(list(enumerate(inputs))),
                      shared_subexpressions(list(enumerate(times))))
 

@@ -9,7 +9,7 @@ import sympy
 from dynco.compiler.ir.flat import FlatClock, FlatEquation, FlatModel, FlatOutput, \
     FlatParameter, FlatState, FlatVariable
 from dynco.features.blocks.flatten import lower_blocks
-from dynco.features.delays.flatten import with_delays
+from dynco.features.delays.flatten import locate_inputs, with_delays
 from dynco.features.noise.flatten import lower_noise
 from dynco.features.tables.flatten import add_table_scales, with_tables
 from dynco.dsl.expr import names_in, symbol
@@ -28,6 +28,7 @@ def flatten(model: ir.ModelIR) -> FlatModel:
     for name, expr in _outputs_in_model_names(model).items():
         out = model.outputs[name]
         flat.outputs[name] = FlatOutput(name, tabulated(expr), out.unit, out.loc)
+    locate_inputs(flat)
     return flat
 
 

@@ -291,7 +291,8 @@ class _Generator:
             return None
         n = len(delays.lines)
         values = parameter_values(self.model)
-        times = [float(e.xreplace(values)) for _, e in delays.times.results]
+        times = [float(e.xreplace(values)) for e in
+                 [line.time for line in delays.lines] + [line.longest for line in delays.lines]]
         dt = float(self.options.dt)
         for line, time, most in zip(delays.lines, times[:n], times[n:]):
             if time < dt * (1 - 1e-12):
@@ -299,7 +300,7 @@ class _Generator:
                                  f"shorter than the step dt = {dt:g} s", self.model.loc,
                                  "the embedded loop reads delays from the steps already "
                                  "taken: choose a --dt no longer than the shortest delay")
-        length = max(math.ceil(most / dt * (1 + 1e-12)) for most in times[n:]) + 4
+        length = max(math.ceil(most / dt - 1e-9) for most in times[n:]) + 4
         return dict(n=n, length=length,
                     inputs=self.block(delays.inputs, "v[{slot}]"),
                     times=self.block(delays.times, "times[{slot}]"))

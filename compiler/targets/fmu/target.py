@@ -56,6 +56,10 @@ def fmu_target(options: FmuOptions) -> Callable[[DerivedModel], FmuCode]:
 
 
 def _refuse_unsupported(model: DerivedModel, options: FmuOptions) -> None:
+    if model.delays is not None:
+        raise DyncoError(f"{model.name} uses {model.delays.lines[0].text}, whose history "
+                         "dynco's FMUs do not keep yet", model.loc,
+                         "simulate it, or build the embedded loop (--target embedded)")
     if options.fmi == 3 and model.events is not None:
         raise DyncoError(f"{model.name} has events, which dynco's FMI 3.0 FMUs do not "
                          "export: FMI 3 lists event indicators as variables with value "
