@@ -6,6 +6,9 @@ Python alike:
   its derivative is table1_slope(x, knots, coefficients).
 * table2(x, y, xs, ys, z): bilinear on a grid, z row-major (x along the rows), held
   outside; its partial derivatives are table2_dx and table2_dy.
+* table2_cubic(x, y, xs, ys, c): a piecewise bicubic, sum c_ab dx^a dy^b on each cell
+  (16 coefficients per cell, a along x, cells row-major), held outside; its partials are
+  table2_cubic_dx and table2_cubic_dy.
 
 runtime_c/dy_table.h evaluates the same formulas; the data are sympy Tuples of Floats."""
 from __future__ import annotations
@@ -47,6 +50,23 @@ def table2_value(x, y, xs, ys, z, partial: str | None = None):
     if partial == "y":
         return np.where(in_y, ((z01 - z00) * (1 - u) + (z11 - z10) * u) / wy, 0.0)
     return (z00 * (1 - u) + z10 * u) * (1 - v) + (z01 * (1 - u) + z11 * u) * v
+
+
+def bicubic_value(x, y, xs, ys, c, partial: str | None = None):
+    xs, ys = _array(xs), _array(ys)
+    c = _array(c).reshape(xs.size - 1, ys.size - 1, 4, 4)
+    hx, i, in_x = _interval(xs, np.asarray(x, dtype=float))
+    hy, j, in_y = _interval(ys, np.asarray(y, dtype=float))
+    dx, dy = hx - xs[i], hy - ys[j]
+    powers = np.arange(4)
+    px, py = dx[..., None] ** powers, dy[..., None] ** powers
+    if partial == "x":
+        px = np.where(powers > 0, powers * dx[..., None] ** np.maximum(powers - 1, 0), 0.0)
+    elif partial == "y":
+        py = np.where(powers > 0, powers * dy[..., None] ** np.maximum(powers - 1, 0), 0.0)
+    value = np.einsum("...a,...ab,...b->...", px, c[i, j], py)
+    inside = {"x": in_x, "y": in_y}.get(partial, True)
+    return np.where(inside, value, 0.0)
 
 
 class _Table(sympy.Function):
@@ -101,6 +121,26 @@ class table2(_Table):
         if argindex not in (1, 2):
             raise ValueError("a table's data are constants")
         return (table2_dx if argindex == 1 else table2_dy)(*self.args)
+
+
+class table2_cubic_dx(_Table):
+    nargs, coordinates = 5, 2
+    _imp_ = staticmethod(lambda x, y, xs, ys, c: bicubic_value(x, y, xs, ys, c, "x"))
+
+
+class table2_cubic_dy(_Table):
+    nargs, coordinates = 5, 2
+    _imp_ = staticmethod(lambda x, y, xs, ys, c: bicubic_value(x, y, xs, ys, c, "y"))
+
+
+class table2_cubic(_Table):
+    nargs, coordinates = 5, 2
+    _imp_ = staticmethod(bicubic_value)
+
+    def fdiff(self, argindex=1):
+        if argindex not in (1, 2):
+            raise ValueError("a table's data are constants")
+        return (table2_cubic_dx if argindex == 1 else table2_cubic_dy)(*self.args)
 
 
 def as_tuple(values) -> sympy.Tuple:

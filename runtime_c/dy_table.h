@@ -1,5 +1,6 @@
 /* dy_table.h - the interpolated tables of dsl/tables.py: a piecewise cubic on knots
-   (linear interpolation has zero higher coefficients) and a bilinear grid, both held at
+   (linear interpolation has zero higher coefficients), a bilinear grid and a piecewise
+   bicubic one (the tensor-product natural spline), all held at
    their end values outside the data, with their derivatives for the Jacobian. The data
    are the generated code's constant arrays; no heap, no state. */
 #ifndef DY_TABLE_H
@@ -59,6 +60,31 @@ static inline double dy_table2_part(double x, double y, int nx, int ny, const do
         return (y < ys[0] || y > ys[ny - 1]) ? 0.0
                : ((z01 - z00) * (1.0 - u) + (z11 - z10) * u) / wy;
     return (z00 * (1.0 - u) + z10 * u) * (1.0 - v) + (z01 * (1.0 - u) + z11 * u) * v;
+}
+
+/* c: 16 coefficients per cell (cells row-major, x along the rows), c[4a + b] of
+   dx^a dy^b, dx = x - x_i, dy = y - y_j. part: 0 the value, 1 d/dx, 2 d/dy. */
+static inline double dy_table2_cubic(double x, double y, int nx, int ny, const double *xs,
+                                     const double *ys, const double *c, int part)
+{
+    const double hx = dy_table_hold(x, nx, xs), hy = dy_table_hold(y, ny, ys);
+    const int i = dy_table_interval(hx, nx, xs), j = dy_table_interval(hy, ny, ys);
+    const double dx = hx - xs[i], dy = hy - ys[j];
+    const double *k = c + 16 * (i * (ny - 1) + j);
+    double px[4] = {1.0, dx, dx * dx, dx * dx * dx}, py[4] = {1.0, dy, dy * dy, dy * dy * dy};
+    double sum = 0.0;
+    int a, b;
+    if (part == 1) {
+        if (x < xs[0] || x > xs[nx - 1]) return 0.0;
+        px[0] = 0.0; px[1] = 1.0; px[2] = 2.0 * dx; px[3] = 3.0 * dx * dx;
+    } else if (part == 2) {
+        if (y < ys[0] || y > ys[ny - 1]) return 0.0;
+        py[0] = 0.0; py[1] = 1.0; py[2] = 2.0 * dy; py[3] = 3.0 * dy * dy;
+    }
+    for (a = 0; a < 4; ++a)
+        for (b = 0; b < 4; ++b)
+            sum += k[4 * a + b] * px[a] * py[b];
+    return sum;
 }
 
 #endif

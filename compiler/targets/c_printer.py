@@ -87,6 +87,15 @@ class CPrinter(C99CodePrinter):
     def _print_table2_dy(self, expr):
         return self._table_call("dy_table2_part", expr, 2)
 
+    def _print_table2_cubic(self, expr):
+        return self._table_call("dy_table2_cubic", expr, 0)
+
+    def _print_table2_cubic_dx(self, expr):
+        return self._table_call("dy_table2_cubic", expr, 1)
+
+    def _print_table2_cubic_dy(self, expr):
+        return self._table_call("dy_table2_cubic", expr, 2)
+
     def _table_call(self, function: str, expr, part: int | None = None) -> str:
         """runtime_c/dy_table.h on the table's data (dsl/tables.py): the coordinates, the
         knot counts (one per coordinate), then the data as C99 compound literals in double

@@ -12,7 +12,7 @@ import sympy
 
 from dynco.compiler.ir.flat import FlatModel, FlatParameter
 from dynco.dsl.expr import lookup, symbol
-from dynco.dsl.tables import as_tuple, table1, table2
+from dynco.dsl.tables import as_tuple, table1, table2, table2_cubic
 from dynco.features.tables.ir import Table
 
 _SCALES = (("x_scale", "x_unit"), ("y_scale", "y_unit"), ("scale", "unit"))
@@ -51,7 +51,8 @@ class _Interpolation:
 
     def __call__(self, *coordinates: sympy.Expr) -> sympy.Expr:
         scaled = [c / self._scale(s, u) for c, (s, u) in zip(coordinates, _SCALES)]
-        function = table1 if self.table.y is None else table2
+        function = (table1 if self.table.y is None else
+                    table2_cubic if self.table.interpolation == "cubic" else table2)
         return self._scale("scale", "unit") * function(*scaled, *self.data)
 
     def _scale(self, scale: str, unit_key: str) -> sympy.Expr:
@@ -61,10 +62,32 @@ class _Interpolation:
 
 def _data(table: Table) -> tuple[sympy.Tuple, ...]:
     x = np.array(table.x)
+    if table.y is not None and table.interpolation == "cubic":
+        y = np.array(table.y)
+        z = np.array(table.values).reshape(x.size, y.size)
+        return as_tuple(x), as_tuple(y), as_tuple(bicubic_coefficients(x, y, z))
     if table.y is not None:
         return as_tuple(x), as_tuple(table.y), as_tuple(table.values)
     return as_tuple(x), as_tuple(piecewise_coefficients(x, np.array(table.values),
                                                         table.interpolation))
+
+
+def bicubic_coefficients(x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """c[i, j, a, b] of dx^a dy^b on cell (i, j) of the tensor-product natural cubic
+    spline: the 1-D spline is linear in its data, so each axis's spline is taken of unit
+    data (scipy) and the two maps applied to z."""
+    along_x, along_y = _spline_maps(x), _spline_maps(y)
+    return np.einsum("iak,jbl,kl->ijab", along_x, along_y, z)
+
+
+def _spline_maps(knots: np.ndarray) -> np.ndarray:
+    """[interval, power, datum]: the natural spline's coefficients from its data."""
+    if knots.size == 2:  # a line: scipy's natural spline needs no more
+        slope = np.array([-1.0, 1.0]) / (knots[1] - knots[0])
+        return np.array([[[1.0, 0.0], slope, [0.0, 0.0], [0.0, 0.0]]])
+    from scipy.interpolate import CubicSpline
+    spline = CubicSpline(knots, np.eye(knots.size), bc_type="natural")
+    return np.transpose(spline.c[::-1], (1, 0, 2))
 
 
 def piecewise_coefficients(x: np.ndarray, y: np.ndarray, interpolation: str) -> np.ndarray:

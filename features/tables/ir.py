@@ -17,7 +17,8 @@ class Table:
     values: list[float]
     """y for a 1-D table; z flattened row by row for a 2-D one."""
     interpolation: str
-    """`linear` or `cubic` (1-D only: the natural cubic spline)."""
+    """`linear` (bilinear in 2-D) or `cubic`: the natural cubic spline, in 2-D its tensor
+    product (natural in x and in y)."""
     loc: SourceLoc
     y: list[float] | None = None
     """The second coordinate's knots of a 2-D table; None for a 1-D one."""

@@ -166,6 +166,3 @@ def _check(table: Table, loc: SourceLoc) -> None:
                          "values", loc, "one y per x")
     if len(table.x) < 2:
         raise DyncoError(f"table {table.name} needs at least 2 knots", loc, _EXAMPLE)
-    if table.y is not None and table.interpolation == "cubic":
-        raise DyncoError(f"table {table.name}: cubic interpolation is 1-D only", loc,
-                         "use interpolation: linear for a 2-D table")

@@ -81,3 +81,44 @@ def test_generated_jacobian_is_scipys_derivative_of_the_tables(tabled, tmp_path)
     assert surface == pytest.approx((1 * (1 - u) + 4 * u) * (1 - v) + (2 * (1 - u) + 1 * u) * v)
     expected = [[1e3 * SPLINE(1e3 * x, 1) - 2, 0.0], [d_surface * 2 * x + surface * 2, 0.0]]
     np.testing.assert_allclose(jacobian, expected, rtol=1e-12, atol=1e-12)
+
+
+BICUBIC_MODEL = MODEL.replace("  grid: {csv: grid.csv, x_unit: m, y_unit: s}",
+                              "  grid: {csv: grid.csv, x_unit: m, y_unit: s, "
+                              "interpolation: cubic}")
+
+
+def natural_bicubic(x: float, t: float) -> float:
+    """scipy's natural CubicSpline along t on each x knot, then along x through those values:
+    the tensor-product natural spline, held at the grid's edges."""
+    xs, ts, z = [0, 0.2, 1], [0, 1, 3], [[0, 1, 2], [2, 4, 1], [1, 0, 3]]
+    x, t = np.clip(x, 0, 1), np.clip(t, 0, 3)
+    along_t = [CubicSpline(ts, row, bc_type="natural")(t) for row in z]
+    return float(CubicSpline(xs, along_t, bc_type="natural")(x))
+
+
+def test_a_bicubic_table_follows_scipys_natural_splines(write_model, tmp_path):
+    (tmp_path / "grid.csv").write_text(GRID)
+    path = write_model(BICUBIC_MODEL)
+    run = simulate(path)
+
+    def rhs(t, state):
+        x = state[0]
+        return [SPLINE(np.clip(1e3 * x, 0, 400)) - 2 * x, natural_bicubic(x, t) * 2 * x]
+    reference = solve_ivp(rhs, (0, run.time[-1]), [0.05, 0.0], t_eval=run.time,
+                          method="DOP853", rtol=1e-12, atol=1e-14).y
+    np.testing.assert_allclose(run["z"], reference[1], atol=1e-8)
+    build = build_embedded(path, tmp_path / "loop", measure=False, real="double",
+                           method="rk4", dt=1e-3)
+    subprocess.run([str(build.host), "--every", "10", "--output", str(tmp_path / "loop.csv")],
+                   check=True)
+    np.testing.assert_allclose(read_csv(tmp_path / "loop.csv")["z"], reference[1], atol=1e-6)
+
+
+def test_a_bicubic_tables_jacobian_is_the_splines_derivative(write_model, tmp_path):
+    (tmp_path / "grid.csv").write_text(GRID)
+    t, x, h = 1.7, 0.1234, 1e-6
+    jacobian = c_jacobian(write_model(BICUBIC_MODEL), tmp_path, t, [x - 0.05, 0.0])
+    d_surface = (natural_bicubic(x + h, t) - natural_bicubic(x - h, t)) / (2 * h)
+    assert jacobian[1, 0] == pytest.approx(d_surface * 2 * x + natural_bicubic(x, t) * 2,
+                                           rel=1e-8)
