@@ -114,6 +114,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
         variables=_variables(model),
         events=None if model.events is None else event_context(model, printer),
         delays=None if model.delays is None else delay_context(model.delays, printer),
+        max_step=_max_step(model),
     )
     context["parts"] = _parts(model, context)
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
@@ -122,6 +123,25 @@ def generate(model: DerivedModel) -> GeneratedCode:
     for name, (block, out) in context["parts"].items():
         files[f"{stem}_{name}.c"] = part.render(context, part=name, block=block, out=out)
     return GeneratedCode(stem, files, IDA_RUNTIME_SOURCES if model.implicit else RUNTIME_SOURCES)
+
+
+def _max_step(model: DerivedModel) -> float:
+    """The experiment's max_step, at most the shortest delay at the parameters' defaults:
+    a step no longer than the delay reads it from steps already taken (0: no limit)."""
+    step = float(model.experiment.max_step or 0.0)
+    if model.delays is None:
+        return step
+    values = parameter_values(model)
+    shortest = min(float(line.time.xreplace(values)) for line in model.delays.lines)
+    return shortest if step <= 0.0 else min(step, shortest)
+
+
+def parameter_values(model: DerivedModel) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every parameter's default value as a number, the dependent ones computed in order."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in model.parameters:
+        values[symbol(par.name)] = sympy.Float(float(par.value.xreplace(values)))
+    return values
 
 
 def delay_context(delays: DelayCode, printer: CPrinter) -> dict:

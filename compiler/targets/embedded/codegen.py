@@ -17,7 +17,7 @@ from dynco.compiler.ir.code import CodeBlock, DerivedModel, NewtonStep
 from dynco.compiler.ir.layout import DISCRETE, INPUT, KINDS, PARAMETER, RECORDED, STATE, WORK
 from dynco.compiler.targets.c_printer import Access, CPrinter, program_expressions
 from dynco.compiler.targets.references import reference_enumerators
-from dynco.compiler.targets.simulation import _environment, event_context
+from dynco.compiler.targets.simulation import _environment, event_context, parameter_values
 from dynco.compiler.targets.embedded import program as embedded_program
 from dynco.dsl.ir.embedded import METHODS, REALS
 from dynco.dsl.expr import symbol
@@ -409,14 +409,6 @@ _ACCESS: Access = {
     DISCRETE: ("d", lambda s: f"d[{s.index}]"), WORK: ("v", lambda s: f"v[{s.index}]")}
 """Parameters in p, discrete states in d (both in the caller's state struct), inputs in
 the struct u by name."""
-
-
-def parameter_values(model: DerivedModel) -> dict[sympy.Symbol, sympy.Expr]:
-    """Every parameter's default value as a number, the dependent ones computed in order."""
-    values: dict[sympy.Symbol, sympy.Expr] = {}
-    for par in model.parameters:
-        values[symbol(par.name)] = sympy.Float(float(par.value.xreplace(values)))
-    return values
 
 
 def _offsets(sizes: list[int]) -> list[int]:
