@@ -20,9 +20,11 @@ from dynco.dsl.validate import validate
 from dynco.dsl.yaml.model import ModelFiles
 from dynco.features.events.builder import add_discrete_variable, add_event
 from dynco.features.multibody.builder import Multibody
+from dynco.features.noise.builder import new_signal
 from dynco.features.multibody.ir import MultibodyIR
 from dynco.features.ports.builder import PortRef, acausal_connection, new_port
 from dynco.features.ports.ir import Port
+from dynco.features.tables.builder import TableRef, new_table
 
 Value = float | int | str | sympy.Expr
 
@@ -169,6 +171,25 @@ class Model:
         as in the file syntax), and end the run if `stop` (`events:`)."""
         add_event(self._ir.events, when, {_name(k): v for k, v in (set or {}).items()}, stop,
                   _caller(), _expr)
+
+    def noise(self, name: str, band: tuple[float, float], rms: Value, seed: int = 0,
+              components: int = 200, unit: str | None = None, doc: str = "") -> sympy.Symbol:
+        """A band-limited random signal (`noise:`): band (low, high) in Hz, rms a number
+        or an expression of parameters."""
+        loc = _caller()
+        self._ir.noise[name] = new_signal(name, band, _expr(rms, loc), seed, components,
+                                          unit, doc, loc)
+        return symbol(name)
+
+    def table(self, name: str, x, y, z=None, interpolation: str = "linear",
+              x_unit: str | None = None, y_unit: str | None = None, unit: str | None = None,
+              doc: str = "") -> TableRef:
+        """A lookup table (`tables:`): y(x), or z(x, y) with a row of z per x knot; the
+        result called at a point, `T(x)` or `T(x, y)`, is its lookup."""
+        loc = _caller()
+        self._ir.tables[name] = new_table(name, x, y, z, interpolation,
+                                          (x_unit, y_unit, unit), doc, loc)
+        return TableRef(name)
 
     def multibody(self) -> Multibody:
         """The model's multibody section (created on first use)."""

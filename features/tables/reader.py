@@ -48,7 +48,7 @@ def _table(reader: NodeReader, name: str, loc: SourceLoc, node: Node) -> Table:
         _from_csv(reader, fields["csv"], table)
     else:
         _inline(reader, fields, table, loc)
-    _check(table, loc)
+    check_table(table, loc)
     return table
 
 
@@ -156,7 +156,8 @@ def _cell(path: Path, line: int, char: int, column: int, text: str) -> float:
     return value
 
 
-def _check(table: Table, loc: SourceLoc) -> None:
+def check_table(table: Table, loc: SourceLoc) -> None:
+    """Increasing knots, one value per knot (per grid point), at least 2 knots."""
     for axis, knots in (("x", table.x), ("y", table.y)):
         if knots is not None and any(b <= a for a, b in zip(knots, knots[1:])):
             raise DyncoError(f"the {axis} knots of table {table.name} are not increasing",
