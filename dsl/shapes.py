@@ -293,6 +293,13 @@ def parse_shaped_equation(text: str, loc: SourceLoc, shapes: dict[str, Shape]
     if not (is_matrix(lhs) and is_matrix(rhs)) or lhs.shape != rhs.shape:
         raise DyncoError(f"the left side is {describe(lhs)}, the right side {describe(rhs)}",
                          loc, _HINT)
+    return element_equations(lhs, rhs, text)
+
+
+def element_equations(lhs: sympy.ImmutableMatrix, rhs: sympy.ImmutableMatrix, text: str
+                      ) -> list[tuple[sympy.Expr, sympy.Expr, str]]:
+    """One scalar equation per element of equal-shaped sides, a repeated left side left
+    out (parse_shaped_equation; the Python DSL's matrix equations)."""
     equations, seen = [], set()
     for i in range(lhs.rows):
         for j in range(lhs.cols):
@@ -301,3 +308,19 @@ def parse_shaped_equation(text: str, loc: SourceLoc, shapes: dict[str, Shape]
             seen.add(lhs[i, j])
             equations.append((lhs[i, j], rhs[i, j], f"{text} (element {i + 1},{j + 1})"))
     return equations
+
+
+def new_shape(sizes: tuple[int, ...], symmetric: bool, name: str, loc: SourceLoc) -> Shape:
+    """A shape from its sizes ((n,) a vector, (rows, columns) a matrix), checked."""
+    hint = "shape=(n,) for a vector, shape=(rows, columns) for a matrix"
+    if not 1 <= len(sizes) <= 2 or not all(type(n) is int and n >= 1 for n in sizes):
+        raise DyncoError(f"the shape of {name!r} must be one or two whole numbers >= 1, "
+                         f"got {sizes}", loc, hint)
+    rows, columns = sizes[0], sizes[1] if len(sizes) == 2 else 1
+    if rows * columns > MAX_ELEMENTS:
+        raise DyncoError(f"{name!r} has {rows * columns} elements, more than {MAX_ELEMENTS}",
+                         loc, "split it into smaller blocks")
+    if symmetric and rows != columns:
+        raise DyncoError(f"{name!r} is declared symmetric but is {rows}x{columns}", loc,
+                         "only square matrices are symmetric")
+    return Shape(rows, columns, vector=len(sizes) == 1, symmetric=symmetric)

@@ -15,6 +15,8 @@ import sympy
 from dynco.dsl.expr import evaluate_constant, parse_equation, parse_expression, symbol
 from dynco.dsl.ir import model as ir
 from dynco.dsl.ir.solvers import LINEAR_SOLVERS
+from dynco.dsl.shapes import (Shape, describe, element_equations, fit, is_matrix, new_shape,
+                              parse_matrix, parse_scalar, parse_shaped_equation)
 from dynco.dsl.source import DyncoError, SourceLoc
 from dynco.dsl.validate import validate
 from dynco.dsl.yaml.model import ModelFiles
@@ -27,6 +29,10 @@ from dynco.features.ports.ir import Port
 from dynco.features.tables.builder import TableRef, new_table
 
 Value = float | int | str | sympy.Expr
+Shaped = list | tuple | sympy.MatrixBase
+"""A shaped declaration's value: a list (of rows), a sympy matrix (or one matrix
+expression as text)."""
+Declared = sympy.Symbol | sympy.ImmutableMatrix
 
 
 def _caller() -> SourceLoc:
@@ -59,12 +65,18 @@ class Model:
     def __init__(self, name: str, doc: str = "") -> None:
         self._ir = ir.ModelIR(name=name, loc=_caller(), doc=doc)
         self._files = ModelFiles()
+        self._shapes: dict[str, Shape] = {}
+        """The vector and matrix names declared so far (dsl/shapes.py)."""
 
-    def parameter(self, name: str, value: Value, unit: str | None = None,
-                  doc: str = "") -> sympy.Symbol:
+    def parameter(self, name: str, value: Value | Shaped, unit: str | None = None,
+                  doc: str = "", shape: tuple[int, ...] | None = None) -> Declared:
+        """`shape=(n,)` or `(rows, columns)`: a vector or matrix of scalar parameters
+        `name_i` / `name_i_j` (docs/model-format.md, "Vectors and matrices"), given as a
+        list (of rows), a sympy matrix or one matrix expression; returned as its matrix."""
         loc = _caller()
-        self._ir.parameters[name] = ir.Parameter(name, _expr(value, loc), unit, doc, loc)
-        return symbol(name)
+        for element, item in self._declare(name, shape, False, value, loc, "parameter"):
+            self._ir.parameters[element] = ir.Parameter(element, item, unit, doc, loc)
+        return self._declared(name)
 
     def input(self, name: str, value: Value | None = None, unit: str | None = None,
               doc: str = "") -> sympy.Symbol:
@@ -73,24 +85,38 @@ class Model:
         self._ir.inputs[name] = ir.Input(name, default, unit, doc, loc)
         return symbol(name)
 
-    def state(self, name: str, start: Value = 0, unit: str | None = None,
-              doc: str = "", nominal: float = 1.0) -> sympy.Symbol:
+    def state(self, name: str, start: Value | Shaped = 0, unit: str | None = None,
+              doc: str = "", nominal: float = 1.0, shape: tuple[int, ...] | None = None,
+              symmetric: bool = False) -> Declared:
+        """`shape`, `symmetric`: a vector or (symmetric) matrix state, as parameter()."""
         loc = _caller()
-        self._ir.states[name] = ir.State(name, _expr(start, loc), unit, doc, loc,
-                                         evaluate_constant(nominal, loc))
-        return symbol(name)
+        if symmetric and shape is None:
+            raise DyncoError(f"state {name!r} is symmetric but has no shape", loc,
+                             "add shape=(n, n)")
+        weight = evaluate_constant(nominal, loc)
+        for element, item in self._declare(name, shape, symmetric, start, loc, "state"):
+            self._ir.states[element] = ir.State(element, item, unit, doc, loc, weight)
+        return self._declared(name)
 
-    def variable(self, name: str, expr: Value | None = None, unit: str | None = None,
-                 doc: str = "", start: Value | None = None) -> sympy.Symbol:
+    def variable(self, name: str, expr: Value | Shaped | None = None, unit: str | None = None,
+                 doc: str = "", start: Value | None = None,
+                 shape: tuple[int, ...] | None = None) -> Declared:
+        """`shape`: a vector or matrix variable, which needs `expr`."""
         loc = _caller()
-        value = None if expr is None else _expr(expr, loc)
-        guess = None if start is None else _expr(start, loc)
-        self._ir.variables[name] = ir.Variable(name, value, unit, doc, loc, guess)
-        return symbol(name)
+        guess = None if start is None else self._value(start, loc)
+        if shape is None:
+            value = None if expr is None else self._value(expr, loc)
+            self._ir.variables[name] = ir.Variable(name, value, unit, doc, loc, guess)
+            return symbol(name)
+        if expr is None:
+            raise DyncoError(f"the shaped variable {name!r} needs expr", loc)
+        for element, item in self._declare(name, shape, False, expr, loc, "variable"):
+            self._ir.variables[element] = ir.Variable(element, item, unit, doc, loc, guess)
+        return self._declared(name)
 
     def output(self, name: str, expr: Value, unit: str | None = None) -> sympy.Symbol:
         loc = _caller()
-        self._ir.outputs[name] = ir.Output(name, _expr(expr, loc), unit, loc)
+        self._ir.outputs[name] = ir.Output(name, self._value(expr, loc), unit, loc)
         return symbol(name)
 
     def equation(self, lhs: Value, rhs: Value | None = None) -> None:
@@ -99,12 +125,19 @@ class Model:
         if rhs is None:
             if not isinstance(lhs, str):
                 raise DyncoError("equation() takes lhs and rhs, or one string 'lhs = rhs'", loc)
-            left, right = parse_equation(lhs, loc)
-            text = lhs
+            equations = (parse_shaped_equation(lhs, loc, self._shapes) if self._shapes
+                         else [(*parse_equation(lhs, loc), lhs)])
         else:
-            left, right = _expr(lhs, loc), _expr(rhs, loc)
+            left, right = (v if is_matrix(v) else self._value(v, loc) for v in (lhs, rhs))
             text = f"{sympy.sstr(left)} = {sympy.sstr(right)}".replace("**", "^")
-        self._ir.equations.append(ir.Equation(left, right, text, loc))
+            equations = [(left, right, text)]
+            if is_matrix(left) or is_matrix(right):
+                if not (is_matrix(left) and is_matrix(right)) or left.shape != right.shape:
+                    raise DyncoError(f"the left side is {describe(left)}, the right side "
+                                     f"{describe(right)}", loc, "equate equal shapes")
+                equations = element_equations(left, right, text)
+        for left, right, text in equations:
+            self._ir.equations.append(ir.Equation(left, right, text, loc))
 
     def component(self, name: str, model: "Model | str | Path",
                   parameters: dict[str, Value] | None = None,
@@ -199,6 +232,47 @@ class Model:
 
     def build(self) -> ir.ModelIR:
         return validate(self._ir)
+
+    def _value(self, value: Value, loc: SourceLoc) -> sympy.Expr:
+        """A scalar; text may use the shaped names declared so far."""
+        if isinstance(value, str) and self._shapes:
+            return parse_scalar(value, loc, self._shapes, numeric=True)
+        return _expr(value, loc)
+
+    def _declare(self, name: str, sizes: tuple[int, ...] | None, symmetric: bool,
+                 value, loc: SourceLoc, kind: str) -> list[tuple[str, sympy.Expr]]:
+        """(name, value), or a shaped declaration's (element, value) pairs, the names
+        checked free."""
+        if sizes is None:
+            if name in self._shapes:
+                raise DyncoError(f"{name!r} is shaped and {name!r} is declared too", loc)
+            return [(name, self._value(value, loc))]
+        shape = new_shape(tuple(sizes), symmetric, name, loc)
+        matrix = self._matrix(value, shape, loc, f"the value of {kind} {name}")
+        declared = {**self._ir.parameters, **self._ir.states, **self._ir.variables,
+                    **self._shapes}
+        for element in [name] + [element for _, _, element in shape.elements(name)]:
+            if element in declared:
+                raise DyncoError(f"{name!r} is shaped and {element!r} is declared too", loc,
+                                 "rename one of them")
+        self._shapes[name] = shape
+        return [(element, matrix[i, j]) for i, j, element in shape.elements(name)]
+
+    def _matrix(self, value, shape: Shape, loc: SourceLoc, what: str) -> sympy.ImmutableMatrix:
+        if value is None or (not isinstance(value, (str, list, tuple)) and not is_matrix(value)
+                             and value == 0):
+            return sympy.ImmutableMatrix(sympy.zeros(shape.rows, shape.columns))
+        if isinstance(value, str):
+            return parse_matrix(value, loc, self._shapes, shape, what)
+        if isinstance(value, (list, tuple)):
+            rows = [[item] for item in value] if shape.vector else value
+            value = sympy.ImmutableMatrix([[self._value(item, loc) for item in row]
+                                           for row in rows])
+        return fit(sympy.ImmutableMatrix(value), shape, loc, what)
+
+    def _declared(self, name: str) -> Declared:
+        shape = self._shapes.get(name)
+        return symbol(name) if shape is None else shape.matrix(name)
 
 
 def _expr(value: Value, loc: SourceLoc) -> sympy.Expr:

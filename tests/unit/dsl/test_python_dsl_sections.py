@@ -1,8 +1,10 @@
-"""Noise signals and lookup tables in the Python DSL: the same model written in YAML and
-in Python generates the same C, and bad arguments are located at the calling line."""
+"""Noise signals, lookup tables and shaped (vector and matrix) declarations in the Python
+DSL: the same model written in YAML and in Python generates the same C, and bad arguments
+are located at the calling line."""
 from __future__ import annotations
 
 import pytest
+import sympy
 
 from dynco.compiler.pipeline import run
 from dynco.compiler.targets.simulation import generate
@@ -66,6 +68,65 @@ def test_the_same_model_both_ways_generates_the_same_c(write_model):
     (lambda m: m.table("t", [0, 1], [0, 1], [[1, 2]]), "must be 2 rows of 2 values"),
 ])
 def test_bad_noise_and_tables_are_located_at_the_call(call, fragment):
+    m = Model("Bad")
+    with pytest.raises(DyncoError, match=fragment) as error:
+        call(m)
+    assert error.value.loc.file == __file__
+
+
+SHAPED_YAML = """
+model: Ellipsoid
+parameters:
+  eps: 0.5
+  C0: {shape: [2, 2], value: [[0, 1], [-1, 0]]}
+  g: {shape: [2], value: [0, 2]}
+states:
+  a: {shape: [2], start: [1, 0]}
+  Q: {shape: [2, 2], symmetric: true, start: "eps^2*identity(2)"}
+variables:
+  G: {shape: [2, 2], expr: "diag(0, g_2^2)"}
+  q: {expr: "sqrt(trace(inverse(Q)*G)/2)"}
+outputs:
+  V: {expr: "transpose(a)*inverse(Q)*a"}
+equations:
+  - der(a) = C0*a
+  - der(Q) = C0*Q + Q*transpose(C0) + q*Q + G/q
+"""
+
+
+def shaped_python_model() -> Model:
+    m = Model("Ellipsoid")
+    eps = m.parameter("eps", 0.5)
+    C0 = m.parameter("C0", [[0, 1], [-1, 0]], shape=(2, 2))
+    g = m.parameter("g", [0, 2], shape=(2,))
+    a = m.state("a", [1, 0], shape=(2,))
+    Q = m.state("Q", eps**2 * sympy.eye(2), shape=(2, 2), symmetric=True)
+    G = m.variable("G", sympy.diag(0, g[1]**2), shape=(2, 2))
+    q = m.variable("q", "sqrt(trace(inverse(Q)*G)/2)")
+    m.output("V", "transpose(a)*inverse(Q)*a")
+    m.equation(a.applyfunc(der), C0 * a)
+    m.equation(Q.applyfunc(der), C0 * Q + Q * C0.T + q * Q + G / q)
+    return m
+
+
+def test_a_shaped_model_both_ways_generates_the_same_c(write_model):
+    from_file = run(write_model(SHAPED_YAML), target=generate).code
+    from_python = run(shaped_python_model(), target=generate).code
+    for name, text in from_file.files.items():
+        assert from_python.files[name] == text, name
+    assert "Q_1_2" in from_python.files["ellipsoid_model.c"]
+
+
+@pytest.mark.parametrize("call,fragment", [
+    (lambda m: m.state("Q", [[1, 2], [3, 4]], shape=(2, 2), symmetric=True), "not symmetric"),
+    (lambda m: m.state("Q", 0, shape=(2, 3), symmetric=True), "symmetric but is 2x3"),
+    (lambda m: m.parameter("C", [[1, 2]], shape=(2, 2)), "is a 1x2 matrix, but its shape"),
+    (lambda m: m.parameter("C", 0, shape=(0,)), "whole numbers >= 1"),
+    (lambda m: (m.parameter("C_1", 1), m.parameter("C", [1, 2], shape=(2,))),
+     "'C' is shaped and 'C_1' is declared too"),
+    (lambda m: m.equation(m.state("x", [0, 0], shape=(2,)), 1), "the right side a number"),
+])
+def test_bad_shapes_are_located_at_the_call(call, fragment):
     m = Model("Bad")
     with pytest.raises(DyncoError, match=fragment) as error:
         call(m)
