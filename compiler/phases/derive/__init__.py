@@ -163,11 +163,6 @@ def _discrete_blocks(ode: OdeSystem, program, values, switches: Switching | None
     if ode.discrete is None and not ode.discrete_variables and not ode.events \
             and switches is None:
         return {}
-    if program is not None and ode.discrete is not None:
-        raise DyncoError(f"{ode.name} has discrete blocks and solves linear systems or "
-                         "nonlinear loops numerically, which the targets cannot combine yet",
-                         ode.discrete.loc, "keep discrete blocks out of multibody models and "
-                         "models with nonlinear algebraic loops")
     sampled = ode.discrete.states if ode.discrete is not None else []
     starts = [s.start for s in sampled] + [v.start for v in ode.discrete_variables]
     events = list(ode.events)
