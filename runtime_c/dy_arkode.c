@@ -69,7 +69,8 @@ static const dy_stepper_ops arkode_ops = {
     DY_ARK(SetNoInactiveRootWarn), DY_ARK(GetRootInfo), DY_ARK(GetReturnFlagName),
     DY_ARK(GetNumSteps), DY_ARK(GetLastStep), DY_ARK(GetErrWeights),
     DY_ARK(GetEstLocalErrors), arkode_stiff_failure,
-    arkode_print_stats, arkode_free, NULL, "re-initialising ARKODE failed"};
+    arkode_print_stats, arkode_free, NULL, "re-initialising ARKODE failed",
+    ERKStepGetNumRhsEvals};
 
 #if ARK_ROOT_RETURN != DY_STEP_ROOT || ARK_TOO_MUCH_WORK != DY_STEP_TOO_MUCH_WORK || \
     ARK_NORMAL != DY_NORMAL
@@ -84,7 +85,7 @@ static const dy_stepper_ops arkode_ops = {
  * input within one step passes with a wrong impulse and no rejected step. */
 static int set_table(void *mem, int order)
 {
-#if SUNDIALS_VERSION_MAJOR > 6 || (SUNDIALS_VERSION_MAJOR == 6 && SUNDIALS_VERSION_MINOR >= 7)
+#ifdef DY_HAVE_VERNER
     if (order == 0)
         return ERKStepSetTableNum(mem, ARKODE_VERNER_13_7_8);
 #endif

@@ -13,9 +13,10 @@
  * look-ahead, and (a DAE) the unknowns made consistent after actions changed
  * x or d. */
 typedef struct {
-    /* xdot[n_states] at (t, x, d); NULL: the model's rhs */
-    int (*derivative)(void *user, double t, const double *x, const double *d,
-                      double *xdot);
+    /* xdot[n_states] at (t, x, d); a DAE's first makes the algebraic unknowns
+     * of x (a copy, not the integrator's) consistent with its differential
+     * states, and gives their xdot 0. NULL: the model's rhs */
+    int (*derivative)(void *user, double t, double *x, const double *d, double *xdot);
     /* after actions at t: x made consistent with the new x and d (IDA's
      * algebraic unknowns); 0, or nonzero reported by it. NULL: nothing to do */
     int (*reinitialise)(void *user, double t, double *x, const double *d);
@@ -53,6 +54,9 @@ void dy_events_free(dy_events *ev);
  * is held away from zero. */
 void dy_events_roots(const dy_model *m, double t, const double *x, const double *p,
                      const double *d, double *g);
+/* Whether event k's condition holds at indicator value g (its direction and
+ * inclusiveness). */
+int dy_events_holds(const dy_model *m, int k, double g);
 /* A heap copy of the events' root directions, which the integrators' SetRootDirection
  * takes as a non-const array (and copies); NULL when out of memory. Free it. */
 int *dy_events_directions(const dy_model *m);

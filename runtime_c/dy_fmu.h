@@ -7,13 +7,15 @@
  * to hold, a timed one at its instant, the sampled states at each tick.
  *
  * Co-simulation (dy_fmu_step) integrates on the simulation's CVODE stepper
- * (dy_ode.h).
+ * (dy_ode.h, dy_fmu_cvode.c), or with `--method` on the embedded fixed-step
+ * loop (the generated <stem>_fmu_step.c, compiler/targets/fmu/fixed_step.py).
  */
 #ifndef DY_FMU_H
 #define DY_FMU_H
 
 #include <stddef.h>
 
+#include "dy_events.h"
 #include "dy_model.h"
 
 /* the status of every call, ordered as FMI's: ok < warning < discard < error */
@@ -60,6 +62,9 @@ typedef struct {
     long tick;                  /* the next sample is at tick * base_period */
     double rtol;                /* the integrator's tolerance (setup experiment) */
     int inputs_changed;         /* since the last co-simulation step */
+    dy_events switches;         /* the run's event logic (dy_events.h): switches
+                                 * settled at the start and after each sample */
+    int has_switches;           /* switches was created (dy_fmu_initialize) */
     dy_fmu_solver *solver;      /* co-simulation only; NULL before the first step */
     dy_fmu_phase phase;
     int co_simulation;
