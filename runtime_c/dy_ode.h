@@ -75,6 +75,9 @@ struct dy_stepper {
      * which then also restarts the integrator); an ODE's all NULL */
     dy_event_hooks hooks;
     void *data; /* the stepper's own (IDA's x') */
+    /* non-NULL: the model has delay lines (dy_delays.h), every step is
+     * recorded; the callbacks' model, parameters and discrete states */
+    const dy_callbacks *recording;
 };
 
 /* Creates a stepper of the method from x0 at t0: 0, -1 (set-up failed), or

@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 import jinja2
 import sympy
 
-from dynco.compiler.ir.code import CodeBlock, DerivedModel, JacobianPattern
+from dynco.compiler.ir.code import CodeBlock, DelayCode, DerivedModel, JacobianPattern
 from dynco.compiler.ir.layout import (DAE_DERIVATIVE, DERIVATIVE, DISCRETE, INPUT, PARAMETER,
                                       RECORDED, STATE, WORK, Layout, Slot)
 from dynco.compiler.targets.c_printer import Access, CPrinter
@@ -17,9 +17,10 @@ from dynco.dsl.ir.solvers import LINEAR_SOLVERS
 from dynco.dsl.names import c_stem
 
 RUNTIME_SOURCES = ("dy_cvode_main.c", "dy_cvode.c", "dy_arkode.c", "dy_ode.c", "dy_stepper.c",
-                   "dy_events.c", "dy_sundials.c", "dy_nvector.c", "dy_driver.c", "dy_csv.c")
-IDA_RUNTIME_SOURCES = ("dy_ida_main.c", "dy_ida.c", "dy_ode.c", "dy_stepper.c", "dy_events.c",
-                       "dy_sundials.c", "dy_nvector.c", "dy_driver.c", "dy_csv.c")
+                   "dy_delays.c", "dy_events.c", "dy_sundials.c", "dy_nvector.c", "dy_driver.c",
+                   "dy_csv.c")
+IDA_RUNTIME_SOURCES = ("dy_ida_main.c", "dy_ida.c", "dy_ode.c", "dy_stepper.c", "dy_delays.c",
+                       "dy_events.c", "dy_sundials.c", "dy_nvector.c", "dy_driver.c", "dy_csv.c")
 NEWTON_FRACTION = 0.01
 """The torn loops' Newton tolerances as a fraction of the integrator's (the driver sets
 them from --rtol and --atol with the same fraction, DY_NEWTON_FRACTION)."""
@@ -65,6 +66,7 @@ def generate(model: DerivedModel) -> GeneratedCode:
     stem = c_stem(model.name)
     layout = model.layout
     printer = CPrinter(layout, _access(layout))
+    printer.delay_lines = f"{stem}_delay_lines"
     hybrid = bool(layout.count(DISCRETE)) or model.events is not None  # functions read d
     named = layout.names[PARAMETER] + layout.names[INPUT]
     slots = {name: slot for slot, name in enumerate(named)}
@@ -113,6 +115,8 @@ def generate(model: DerivedModel) -> GeneratedCode:
         references=reference_enumerators(layout, lambda slot: True),
         variables=_variables(model),
         events=None if model.events is None else event_context(model, printer),
+        delays=None if model.delays is None else delay_context(model.delays, printer),
+        max_step=_max_step(model),
     )
     context["parts"] = _parts(model, context)
     files = {f"{stem}_model.c": env.get_template("model.c.j2").render(context),
@@ -121,6 +125,31 @@ def generate(model: DerivedModel) -> GeneratedCode:
     for name, (block, out) in context["parts"].items():
         files[f"{stem}_{name}.c"] = part.render(context, part=name, block=block, out=out)
     return GeneratedCode(stem, files, IDA_RUNTIME_SOURCES if model.implicit else RUNTIME_SOURCES)
+
+
+def _max_step(model: DerivedModel) -> float:
+    """The experiment's max_step, at most the shortest delay at the parameters' defaults:
+    a step no longer than the delay reads it from steps already taken (0: no limit)."""
+    step = float(model.experiment.max_step or 0.0)
+    if model.delays is None:
+        return step
+    values = parameter_values(model)
+    shortest = min(float(line.time.xreplace(values)) for line in model.delays.lines)
+    return shortest if step <= 0.0 else min(step, shortest)
+
+
+def parameter_values(model: DerivedModel) -> dict[sympy.Symbol, sympy.Expr]:
+    """Every parameter's default value as a number, the dependent ones computed in order."""
+    values: dict[sympy.Symbol, sympy.Expr] = {}
+    for par in model.parameters:
+        values[symbol(par.name)] = sympy.Float(float(par.value.xreplace(values)))
+    return values
+
+
+def delay_context(delays: DelayCode, printer: CPrinter) -> dict:
+    """The delay lines' inputs and times printed (both targets)."""
+    return dict(n=len(delays.lines), texts=[line.text for line in delays.lines],
+                inputs=printer.block(delays.inputs), times=printer.block(delays.times))
 
 
 generate.locates_events = True

@@ -7,6 +7,7 @@ dy_dense.h, compiled into `<m>.c` in the model's precision.
 """
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -16,7 +17,7 @@ from dynco.compiler.ir.code import CodeBlock, DerivedModel, NewtonStep
 from dynco.compiler.ir.layout import DISCRETE, INPUT, KINDS, PARAMETER, RECORDED, STATE, WORK
 from dynco.compiler.targets.c_printer import Access, CPrinter, program_expressions
 from dynco.compiler.targets.references import reference_enumerators
-from dynco.compiler.targets.simulation import _environment, event_context
+from dynco.compiler.targets.simulation import _environment, event_context, parameter_values
 from dynco.compiler.targets.embedded import program as embedded_program
 from dynco.dsl.ir.embedded import METHODS, REALS
 from dynco.dsl.expr import symbol
@@ -24,7 +25,7 @@ from dynco.dsl.names import c_identifier, c_stem
 from dynco.dsl.source import DyncoError, SourceLoc
 
 RUNTIME_HEADERS = ("dy_embedded.h", "dy_dense.h", "dy_costs.h", "dy_newton.h", "dy_noise.h",
-                   "dy_table.h")
+                   "dy_table.h", "dy_delay.h")
 _CLOCK_OPERATIONS = Counter(mul=1)
 """The step's own time update, `(real)s->tick * DT` (the template's text, not an IR
 expression)."""
@@ -173,6 +174,7 @@ class _Generator:
         self.implicit = self._implicit_states()
         self.discrete = model.discrete.states if model.discrete is not None else []
         self.printer = CPrinter(model.layout, _ACCESS, options.real)
+        self.printer.delay_lines = "s->delay_lines"
         self._check_parameters_independent_of_inputs()
 
     def _implicit_states(self) -> list[int]:
@@ -259,6 +261,7 @@ class _Generator:
             newton_steps_counted=NEWTON_STEPS_COUNTED, **self._newton_tolerances(),
             newton_tolerances=f"{upper}_NEWTON_RTOL, {upper}_NEWTON_ATOL",
             newton_steps=f"{upper}_NEWTON_STEPS", records_time=False,
+            delays=self._delays_context(),
         )
         env = _environment()
         files = {f"{self.stem}.h": env.get_template("embedded.h.j2").render(context),
@@ -282,6 +285,28 @@ class _Generator:
                             output_names=list(self.output_names),
                             outputs_evaluate=outputs["evaluate"],
                             program_calls=_program_calls(context))
+
+    def _delays_context(self) -> dict | None:
+        """The delay lines: each line's history of the last T_max (its default value)
+        in a ring of fixed length in the state struct, one sample per step."""
+        delays = self.model.delays
+        if delays is None:
+            return None
+        n = len(delays.lines)
+        values = parameter_values(self.model)
+        times = [float(e.xreplace(values)) for e in
+                 [line.time for line in delays.lines] + [line.longest for line in delays.lines]]
+        dt = float(self.options.dt)
+        for line, time, most in zip(delays.lines, times[:n], times[n:]):
+            if time < dt * (1 - 1e-12):
+                raise DyncoError(f"{line.text} in {self.model.name}: the delay {time:g} s is "
+                                 f"shorter than the step dt = {dt:g} s", self.model.loc,
+                                 "the embedded loop reads delays from the steps already "
+                                 "taken: choose a --dt no longer than the shortest delay")
+        length = max(math.ceil(most / dt - 1e-9) for most in times[n:]) + 4
+        return dict(n=n, length=length,
+                    inputs=self.block(delays.inputs, "v[{slot}]"),
+                    times=self.block(delays.times, "times[{slot}]"))
 
     def _holds(self, slot) -> bool:
         """What the loop's structs hold: states, parameters, inputs, discrete states and
