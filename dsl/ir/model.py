@@ -110,7 +110,7 @@ class Experiment:
     rtol: float = 1e-6
     atol: float = 1e-8
     output_interval: float | None = None
-    solver: str = "auto"
+    solver: str = "bdf"
     max_step: float | None = None
     """Largest solver step, so that short road obstacles or pulses are not stepped over."""
     linear_solver: str = "auto"

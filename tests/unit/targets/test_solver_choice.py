@@ -1,5 +1,5 @@
 """The experiment's `solver` reaches the executable as its default method
-(dy_model.method), `auto` (the stiffness-based choice) unless the model says otherwise."""
+(dy_model.method), `bdf` (CVODE BDF) unless the model says otherwise."""
 import pytest
 
 from dynco.compiler.pipeline import run
@@ -23,7 +23,7 @@ def _method(write_model, experiment: str) -> str:
 
 
 @pytest.mark.parametrize("experiment, method", [
-    ("", "DY_METHOD_AUTO"), (", solver: auto", "DY_METHOD_AUTO"),
+    ("", "DY_METHOD_BDF"), (", solver: auto", "DY_METHOD_AUTO"),
     (", solver: bdf", "DY_METHOD_BDF"), (", solver: adams", "DY_METHOD_ADAMS"),
     (", solver: ERK", "DY_METHOD_ERK")])
 def test_the_experiments_solver_is_the_executables_default(write_model, experiment, method):
