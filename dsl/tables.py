@@ -103,44 +103,53 @@ class table1(_Table):
         return table1_slope(*self.args)
 
 
-class table2_dx(_Table):
+class _SurfacePartial(_Table):
+    """A partial derivative of a 2-D table: `axis` of `_value`, which the subclass names."""
+
     nargs, coordinates = 5, 2
-    _imp_ = staticmethod(lambda x, y, xs, ys, z: table2_value(x, y, xs, ys, z, "x"))
+    axis = "x"
+
+    @classmethod
+    def _imp_(cls, x, y, xs, ys, data):
+        return cls._value(x, y, xs, ys, data, cls.axis)
 
 
-class table2_dy(_Table):
+class _Surface(_Table):
+    """A 2-D table; its subclass names its value function and its two partials."""
+
     nargs, coordinates = 5, 2
-    _imp_ = staticmethod(lambda x, y, xs, ys, z: table2_value(x, y, xs, ys, z, "y"))
+    partials: tuple[type, type] = ()
+
+    def fdiff(self, argindex=1):
+        if argindex not in (1, 2):
+            raise ValueError("a table's data are constants")
+        return self.partials[argindex - 1](*self.args)
 
 
-class table2(_Table):
-    nargs, coordinates = 5, 2
+class table2_dx(_SurfacePartial):
+    _value = staticmethod(table2_value)
+
+
+class table2_dy(table2_dx):
+    axis = "y"
+
+
+class table2(_Surface):
     _imp_ = staticmethod(table2_value)
-
-    def fdiff(self, argindex=1):
-        if argindex not in (1, 2):
-            raise ValueError("a table's data are constants")
-        return (table2_dx if argindex == 1 else table2_dy)(*self.args)
+    partials = (table2_dx, table2_dy)
 
 
-class table2_cubic_dx(_Table):
-    nargs, coordinates = 5, 2
-    _imp_ = staticmethod(lambda x, y, xs, ys, c: bicubic_value(x, y, xs, ys, c, "x"))
+class table2_cubic_dx(_SurfacePartial):
+    _value = staticmethod(bicubic_value)
 
 
-class table2_cubic_dy(_Table):
-    nargs, coordinates = 5, 2
-    _imp_ = staticmethod(lambda x, y, xs, ys, c: bicubic_value(x, y, xs, ys, c, "y"))
+class table2_cubic_dy(table2_cubic_dx):
+    axis = "y"
 
 
-class table2_cubic(_Table):
-    nargs, coordinates = 5, 2
+class table2_cubic(_Surface):
     _imp_ = staticmethod(bicubic_value)
-
-    def fdiff(self, argindex=1):
-        if argindex not in (1, 2):
-            raise ValueError("a table's data are constants")
-        return (table2_cubic_dx if argindex == 1 else table2_cubic_dy)(*self.args)
+    partials = (table2_cubic_dx, table2_cubic_dy)
 
 
 def as_tuple(values) -> sympy.Tuple:
