@@ -9,9 +9,8 @@ from dynco.compiler.pipeline import run
 from dynco.dsl.expr import symbol
 
 
-def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    """dynco's mass matrix and generalized forces at `state` (parameters at defaults)."""
-    ode = run(model_ir, through="structure").system
+def _evaluated_assignments(ode, state: dict[str, float]) -> dict[sympy.Symbol, sympy.Expr]:
+    """Parameters at defaults, `state`, time 0, and every assignment of `ode` evaluated."""
     env: dict[sympy.Symbol, sympy.Expr] = {}
     for par in ode.parameters:
         env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))
@@ -19,6 +18,13 @@ def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray,
     env[symbol("time")] = sympy.Float(0)
     for sym, expr in ode.assignments:
         env[sym] = expr.xreplace(env)
+    return env
+
+
+def evaluate_mass_system(model_ir, state: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """dynco's mass matrix and generalized forces at `state` (parameters at defaults)."""
+    ode = run(model_ir, through="structure").system
+    env = _evaluated_assignments(ode, state)
     system = next(s for s in ode.linear_systems if s.method == CHOLESKY)
     n = system.size
     mass = np.zeros((n, n))
@@ -38,11 +44,5 @@ def evaluate_accelerations(model_ir, state: dict[str, float], speeds: list[str])
     bodies: features/multibody/articulated.py)."""
     ode = run(model_ir, through="structure").system
     assert not any(s.method == CHOLESKY for s in ode.linear_systems), "M z' = Q is solved"
-    env: dict[sympy.Symbol, sympy.Expr] = {}
-    for par in ode.parameters:
-        env[symbol(par.name)] = sympy.Float(float(par.value.xreplace(env)))
-    env.update({symbol(name): sympy.Float(value) for name, value in state.items()})
-    env[symbol("time")] = sympy.Float(0)
-    for sym, expr in ode.assignments:
-        env[sym] = expr.xreplace(env)
+    env = _evaluated_assignments(ode, state)
     return np.array([float(env[symbol(f"der({name})")]) for name in speeds])
